@@ -1,0 +1,1 @@
+"""sass-bt: the Self-Adaptive Swarm System on py_trees."""

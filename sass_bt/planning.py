@@ -1,0 +1,183 @@
+"""Planner contracts: one ``typing.Protocol`` per atomic operation.
+
+A planner is pure: a frozen request in, a frozen plan (or a typed :class:`Infeasible`) out,
+deterministic given the ``numpy.random.Generator`` it is handed. It never sees a blackboard,
+the world or a file. Parameters are declared on the class (``PARAMETERS``) and passed to
+``__init__`` as keyword arguments, which only stores them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, ClassVar, Protocol, runtime_checkable
+
+import numpy as np
+
+Point = tuple[float, float]
+
+
+@dataclasses.dataclass(frozen=True)
+class Parameter:
+    """A planner parameter as tools list it and scenario files set it."""
+
+    name: str
+    type: type
+    default: Any
+    description: str
+
+
+@dataclasses.dataclass(frozen=True)
+class RobotInfo:
+    """What one robot knows of another (its DCM datum)."""
+
+    id: int
+    position: Point
+    battery: float
+    capabilities: frozenset[str] = frozenset()
+    task: int | None = None
+    radius: float = 10.0
+
+
+@dataclasses.dataclass(frozen=True)
+class TaskInfo:
+    """A released, unfinished task."""
+
+    id: int
+    center: Point
+    radius: float
+    min_robots: int = 1
+    priority: int = 1
+    capabilities: frozenset[str] = frozenset()
+
+
+@dataclasses.dataclass(frozen=True)
+class Infeasible:
+    """The typed answer to a request no plan can satisfy."""
+
+    reason: str
+
+
+# --------------------------------------------------------------------------- selection
+
+
+@dataclasses.dataclass(frozen=True)
+class SelectionRequest:
+    """Split ``robots`` (in agreed priority-queue order) into one group per task.
+
+    ``tasks`` are sorted by priority (most urgent first).
+    """
+
+    robots: tuple[RobotInfo, ...]
+    tasks: tuple[TaskInfo, ...]
+
+
+@dataclasses.dataclass(frozen=True)
+class SelectionPlan:
+    """``groups[k]`` is the tuple of robot ids of ``tasks[k]`` of the request."""
+
+    groups: tuple[tuple[int, ...], ...]
+    task_ids: tuple[int, ...]
+
+    def task_of(self, robot_id: int) -> int | None:
+        for task_id, group in zip(self.task_ids, self.groups, strict=True):
+            if robot_id in group:
+                return task_id
+        return None
+
+
+# --------------------------------------------------------------------------- formation
+
+
+@dataclasses.dataclass(frozen=True)
+class FormationRequest:
+    """Give each group member one vertex of the formation.
+
+    ``robots`` are the group members in agreed priority-queue order; ``vertices`` the
+    formation's slots (first North, then clockwise); ``speed`` the step length per tick.
+    """
+
+    task: TaskInfo
+    robots: tuple[RobotInfo, ...]
+    vertices: tuple[Point, ...]
+    speed: float = 10.0
+
+
+@dataclasses.dataclass(frozen=True)
+class FormationPlan:
+    """``assignment[k]`` is the vertex index of ``robots[k]`` of the request.
+
+    ``conflicts`` counts the robots whose first choice was already taken by a robot ahead
+    of them in the queue: each is one contested slot that the negotiation resolved.
+    """
+
+    assignment: tuple[int, ...]
+    conflicts: int = 0
+
+
+# --------------------------------------------------------------------------- routing
+
+
+@dataclasses.dataclass(frozen=True)
+class RouteAgent:
+    """A robot of one conflict set: where it is, where it goes, how far it may step."""
+
+    id: int
+    position: Point
+    goal: Point
+    radius: float
+    step: float
+
+
+@dataclasses.dataclass(frozen=True)
+class RoutingRequest:
+    """One conflict set in agreed priority order, plus the discs that do not move this tick.
+
+    ``obstacles`` are ``(x, y, radius)`` of robots outside the set that hold still (at
+    their goal, dead, waiting) and of static obstacles.
+    """
+
+    agents: tuple[RouteAgent, ...]
+    obstacles: tuple[tuple[float, float, float], ...] = ()
+    moving: tuple[tuple[float, float, float, float, float], ...] = ()
+    """Committed moves of robots outside the set: ``(x, y, dx, dy, radius)``."""
+
+
+@dataclasses.dataclass(frozen=True)
+class RoutingPlan:
+    """``steps[k]`` is the displacement of ``agents[k]`` this tick; ``(0, 0)`` is a wait."""
+
+    steps: tuple[Point, ...]
+    waits: int = 0
+
+
+# --------------------------------------------------------------------------- protocols
+
+
+@runtime_checkable
+class SelectionPlanner(Protocol):
+    PARAMETERS: ClassVar[tuple[Parameter, ...]]
+
+    def plan(
+        self, request: SelectionRequest, *, rng: np.random.Generator
+    ) -> SelectionPlan | Infeasible: ...
+
+
+@runtime_checkable
+class FormationPlanner(Protocol):
+    PARAMETERS: ClassVar[tuple[Parameter, ...]]
+
+    def plan(
+        self, request: FormationRequest, *, rng: np.random.Generator
+    ) -> FormationPlan | Infeasible: ...
+
+
+@runtime_checkable
+class RoutingPlanner(Protocol):
+    PARAMETERS: ClassVar[tuple[Parameter, ...]]
+
+    def plan(
+        self, request: RoutingRequest, *, rng: np.random.Generator
+    ) -> RoutingPlan | Infeasible: ...
+
+
+KINDS = ("selection", "formation", "routing")
