@@ -1,0 +1,396 @@
+"""Priority stop-and-go routing with detours (SPEC §6 Routing).
+
+The agents of one conflict set arrive in agreed priority order. Each in turn takes the first
+free motion among: the straight step towards its target, then (if allowed) full-length
+detours turned by growing angles on either side, else it waits. "Free" means its swept disc
+keeps clear, at every instant of the tick, of the static obstacles, the committed moves outside
+the set, the committed moves of the agents ahead of it, and the current discs of the agents
+behind it (which may still decide to wait). Every pair is therefore checked once against
+motions that will really happen, so no two robots can overlap, and since a waiting head is
+just a static disc to the agents behind, a blocked head never blocks the whole set.
+
+Two additions keep the set from locking up where the paper's plain rule does:
+
+* the target is the goal, or, when static discs (obstacles, agents at their goal) lie on the
+  straight line, the next corner of the shortest way around them (``geodesic``): a robot
+  arriving late at a formation circles the robots already seated instead of pushing into the
+  pocket between two of them for ever;
+* an agent that waits claims its straight step; an agent behind it that stands in that claim
+  makes way (any heading, ignoring the slack), and no agent behind steps into it (``make_way``).
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Iterable
+from typing import Any, ClassVar
+
+import numpy as np
+
+from sass_bt import geometry
+from sass_bt.planning import Infeasible, Parameter, RoutingPlan, RoutingRequest
+
+_AT_GOAL = 1e-9
+"""An agent nearer than this to its goal is there: it stands still and is not a wait."""
+
+_OVERLAP_TOL = 1e-9
+"""Start positions closer than ``r_i + r_j − tol`` are an overlap (the request is infeasible)."""
+
+_TIE = 1e-9
+"""End distances to the goal closer than this are a tie between the two detour sides."""
+
+_ESCAPE_HEADINGS = 24
+"""Headings, evenly spaced, that an agent making way may take (full and half step)."""
+
+
+class PriorityRouting:
+    """Higher priority moves first; lower priority detours around it, makes way, or waits."""
+
+    ID: ClassVar[str] = "priority-stop-go"
+    KIND: ClassVar[str] = "routing"
+    PARAMETERS: ClassVar[tuple[Parameter, ...]] = (
+        Parameter(
+            "detour_angles",
+            tuple,
+            (15.0, 30.0, 45.0, 60.0, 75.0, 90.0),
+            "Detour turns in degrees, tried in this order, each on both sides, when the "
+            "straight step is not free.",
+        ),
+        Parameter(
+            "detour_slack",
+            float,
+            None,
+            "How much farther from its target a detour may end than the agent is now; "
+            "None = the agent's step length.",
+        ),
+        Parameter(
+            "allow_detours",
+            bool,
+            True,
+            "Try detours before waiting; False gives pure stop-and-go.",
+        ),
+        Parameter(
+            "clearance",
+            float,
+            1e-6,
+            "Extra gap kept between discs so that rounding never produces an overlap.",
+        ),
+        Parameter(
+            "geodesic",
+            bool,
+            True,
+            "Steer along the shortest path around the static discs instead of straight at "
+            "the goal, so that no pocket between static robots traps an agent.",
+        ),
+        Parameter(
+            "resolution",
+            float,
+            None,
+            "Grid spacing of the shortest-path search; None = half the agent's radius.",
+        ),
+        Parameter(
+            "make_way",
+            bool,
+            True,
+            "An agent standing in the straight step of a waiting higher-priority agent "
+            "steps aside, and no lower agent steps into it.",
+        ),
+    )
+
+    def __init__(self, **params: Any) -> None:
+        known = {p.name: p for p in self.PARAMETERS}
+        for name in params:
+            if name not in known:
+                close = difflib.get_close_matches(name, known, n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                raise TypeError(
+                    f"{self.ID}: unknown parameter {name!r}{hint}; known: {', '.join(known)}"
+                )
+        values = {p.name: params.get(p.name, p.default) for p in self.PARAMETERS}
+        self.detour_angles: tuple[float, ...] = _angles(values["detour_angles"], self.ID)
+        self.detour_slack: float | None = _length(values["detour_slack"], "detour_slack", self.ID)
+        self.allow_detours: bool = _flag(values["allow_detours"], "allow_detours", self.ID)
+        clearance = _length(values["clearance"], "clearance", self.ID)
+        if clearance is None:
+            raise TypeError(f"{self.ID}: clearance must be a number ≥ 0")
+        self.clearance: float = clearance
+        self.geodesic: bool = _flag(values["geodesic"], "geodesic", self.ID)
+        self.resolution: float | None = _length(values["resolution"], "resolution", self.ID)
+        if self.resolution == 0.0:
+            raise ValueError(f"{self.ID}: resolution must be > 0")
+        self.make_way: bool = _flag(values["make_way"], "make_way", self.ID)
+
+    def __repr__(self) -> str:
+        inner = ", ".join(f"{p.name}={getattr(self, p.name)!r}" for p in self.PARAMETERS)
+        return f"PriorityRouting({inner})"
+
+    # ----------------------------------------------------------------------- planning
+
+    def plan(
+        self, request: RoutingRequest, *, rng: np.random.Generator
+    ) -> RoutingPlan | Infeasible:
+        """One tick of motion for every agent of the set; ``rng`` is unused (deterministic)."""
+        del rng
+        agents = request.agents
+        if not agents:
+            return RoutingPlan(steps=(), waits=0)
+        pos = np.array([a.position for a in agents], dtype=float).reshape(-1, 2)
+        goal = np.array([a.goal for a in agents], dtype=float).reshape(-1, 2)
+        rad = np.array([a.radius for a in agents], dtype=float)
+        reach = np.array([a.step for a in agents], dtype=float)
+        obstacles = np.array(request.obstacles, dtype=float).reshape(-1, 3)
+        moving = np.array(request.moving, dtype=float).reshape(-1, 5)
+
+        problem = _start_overlap(request, pos, rad, obstacles)
+        if problem is not None:
+            return Infeasible(problem)
+
+        # One table of every disc the agents must avoid; agents' rows start static (their
+        # current discs) and take their committed step once they have planned.
+        offset = len(obstacles) + len(moving)
+        discs = _Discs(
+            pos=np.concatenate((obstacles[:, :2], moving[:, :2], pos)),
+            step=np.concatenate(
+                (np.zeros((len(obstacles), 2)), moving[:, 2:4], np.zeros_like(pos))
+            ),
+            rad=np.concatenate((obstacles[:, 2], moving[:, 4], rad)),
+        )
+        # What holds still for sure this tick: the obstacles and the agents at their goal.
+        arrived = np.hypot(*(goal - pos).T) < _AT_GOAL
+        static_xy = np.concatenate((obstacles[:, :2], pos[arrived]))
+        static_r = np.concatenate((obstacles[:, 2], rad[arrived]))
+        claims: list[tuple[np.ndarray, np.ndarray, float]] = []
+
+        steps: list[tuple[float, float]] = []
+        waits = 0
+        for k in range(len(agents)):
+            if arrived[k]:
+                steps.append((0.0, 0.0))
+                continue
+            target = self._target(pos[k], goal[k], rad[k], static_xy, static_r)
+            candidates = self._candidates(pos[k], target, goal[k], reach[k])
+            chosen, straight_free = self._choose(
+                offset + k, pos[k], rad[k], reach[k], target, candidates, discs, claims
+            )
+            if not straight_free and self.make_way:
+                # Right of way: whoever is behind keeps out of this step, or leaves it.
+                claims.append((pos[k], candidates[0], float(rad[k])))
+            if chosen is None:
+                waits += 1
+                steps.append((0.0, 0.0))
+                continue
+            discs.step[offset + k] = chosen
+            steps.append((float(chosen[0]), float(chosen[1])))
+        return RoutingPlan(steps=tuple(steps), waits=waits)
+
+    def _target(
+        self,
+        position: np.ndarray,
+        goal: np.ndarray,
+        radius: float,
+        static_xy: np.ndarray,
+        static_r: np.ndarray,
+    ) -> np.ndarray:
+        """Where to steer: the goal, or the next corner of the way around the static discs."""
+        if not self.geodesic or len(static_xy) == 0:
+            return goal
+        waypoint = geometry.waypoint_around_discs(
+            position,
+            goal,
+            static_xy,
+            static_r + radius + self.clearance,
+            resolution=self.resolution or radius / 2.0,
+        )
+        return goal if waypoint is None else waypoint
+
+    def _candidates(
+        self, position: np.ndarray, target: np.ndarray, goal: np.ndarray, step: float
+    ) -> np.ndarray:
+        """The motions to try, best first: straight at the target, then detours by angle.
+
+        Detours have the full step length and may end at most ``detour_slack`` farther from
+        the target than the agent is now. Of the two sides of one angle, the one ending nearer
+        the goal goes first; on a tie (always, when the target is the goal) the right-hand
+        turn does, a fixed convention that makes a robot circle an obstacle one way round.
+        """
+        delta = target - position
+        distance = math.hypot(float(delta[0]), float(delta[1]))
+        if step <= 0.0 or distance < _AT_GOAL:
+            return np.empty((0, 2))
+        unit = delta / distance
+        straight = unit * min(step, distance)
+        if not self.allow_detours or not self.detour_angles:
+            return straight[None, :]
+        slack = step if self.detour_slack is None else self.detour_slack
+        theta = np.radians(np.asarray(self.detour_angles))
+        # Positive rotation is clockwise on a y-down screen: a right-hand turn.
+        right = step * _rotate(unit, theta)
+        left = step * _rotate(unit, -theta)
+        to_goal = goal - position
+        left_first = np.hypot(*(to_goal - left).T) < np.hypot(*(to_goal - right).T) - _TIE
+        first = np.where(left_first[:, None], left, right)
+        second = np.where(left_first[:, None], right, left)
+        detours = np.stack((first, second), axis=1).reshape(-1, 2)
+        keep = np.hypot(*(delta - detours).T) <= distance + slack
+        return np.concatenate((straight[None, :], detours[keep]))
+
+    def _choose(
+        self,
+        row: int,
+        position: np.ndarray,
+        radius: float,
+        step: float,
+        target: np.ndarray,
+        candidates: np.ndarray,
+        discs: _Discs,
+        claims: list[tuple[np.ndarray, np.ndarray, float]],
+    ) -> tuple[np.ndarray | None, bool]:
+        """The motion this agent takes (``None`` to wait) and whether its straight step was free.
+
+        In order: a free candidate that keeps out of every claim of a waiting agent ahead;
+        if the agent stands in such a claim, a free escape that leaves it; if it stands in a
+        claim and cannot leave, any free candidate; otherwise it waits rather than step into
+        a claim. Without claims this is simply the first free candidate.
+        """
+        blocking = False
+        if claims and self.make_way:
+            blocking = bool(self._in_claims(position[None, :], radius, claims)[0])
+            escapes = _escapes(position, target, step) if blocking else np.empty((0, 2))
+            options = np.concatenate((candidates, escapes))
+        else:
+            options = candidates
+        if len(candidates) == 0:
+            return None, True
+        free = discs.free(row, position, radius, options, self.clearance)
+        straight_free = bool(free[0])
+        if not claims or not self.make_way:
+            hits = np.flatnonzero(free)
+            return (options[hits[0]] if len(hits) else None), straight_free
+        clear = free & ~self._in_claims(position + options, radius, claims)
+        hits = np.flatnonzero(clear)
+        if len(hits):
+            return options[hits[0]], straight_free
+        if blocking:
+            hits = np.flatnonzero(free[: len(candidates)])
+            return (candidates[hits[0]] if len(hits) else None), straight_free
+        return None, straight_free
+
+    def _in_claims(
+        self,
+        ends: np.ndarray,
+        radius: float,
+        claims: list[tuple[np.ndarray, np.ndarray, float]],
+    ) -> np.ndarray:
+        """Whether a disc resting at each of ``ends`` would block one of the claimed steps."""
+        origin = np.array([c[0] for c in claims])
+        motion = np.array([c[1] for c in claims])
+        needed = np.array([c[2] for c in claims]) + radius + self.clearance
+        gap = geometry.min_distance_during_motion(
+            origin[None, :, :], motion[None, :, :], ends[:, None, :], np.zeros(2)
+        )
+        return np.any(np.asarray(gap) < needed[None, :], axis=1)
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+class _Discs:
+    """Every disc the agents of one request must keep clear of, with its motion this tick."""
+
+    def __init__(self, *, pos: np.ndarray, step: np.ndarray, rad: np.ndarray) -> None:
+        self.pos, self.step, self.rad = pos, step, rad
+
+    def free(
+        self,
+        row: int,
+        position: np.ndarray,
+        radius: float,
+        options: np.ndarray,
+        clearance: float,
+    ) -> np.ndarray:
+        """For each motion in ``options`` of the disc in ``row``: does it keep clear?"""
+        reach = float(np.hypot(*options.T).max())
+        gap = self.pos - position
+        moves = np.sqrt(np.einsum("ij,ij->i", self.step, self.step))
+        near = (
+            np.sqrt(np.einsum("ij,ij->i", gap, gap))
+            <= (self.rad + radius + reach + moves + clearance) * (1.0 + 1e-9) + 1e-9
+        )
+        near[row] = False
+        if not near.any():
+            return np.ones(len(options), dtype=bool)
+        other_pos, other_step = self.pos[near], self.step[near]
+        needed = self.rad[near] + radius + clearance
+        now = geometry.min_distance_during_motion(position, np.zeros(2), other_pos, np.zeros(2))
+        # Discs already closer than the clearance (touching starts) may not come any closer,
+        # but moving apart stays allowed, so no pair is frozen by the epsilon itself.
+        threshold = np.minimum(needed, now)
+        closest = geometry.min_distance_during_motion(
+            position, options[:, None, :], other_pos[None, :, :], other_step[None, :, :]
+        )
+        return np.all(np.asarray(closest) >= threshold[None, :], axis=1)
+
+
+def _rotate(unit: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    cos, sin = np.cos(theta), np.sin(theta)
+    return np.column_stack((unit[0] * cos - unit[1] * sin, unit[0] * sin + unit[1] * cos))
+
+
+def _escapes(position: np.ndarray, target: np.ndarray, step: float) -> np.ndarray:
+    """Full and half steps on evenly spaced headings, nearest the target first."""
+    theta = 2.0 * np.pi * np.arange(_ESCAPE_HEADINGS) / _ESCAPE_HEADINGS
+    unit = np.column_stack((np.sin(theta), -np.cos(theta)))
+    options = np.concatenate((step * unit, 0.5 * step * unit))
+    end_gap = np.hypot(*(target - position - options).T)
+    return options[np.argsort(end_gap, kind="stable")]
+
+
+def _start_overlap(
+    request: RoutingRequest, pos: np.ndarray, rad: np.ndarray, obstacles: np.ndarray
+) -> str | None:
+    pairs = geometry.overlaps(pos, rad, tol=_OVERLAP_TOL)
+    if len(pairs):
+        i, j = (int(v) for v in pairs[0])
+        return f"robots {request.agents[i].id} and {request.agents[j].id} overlap at the start"
+    if len(obstacles):
+        gap = pos[:, None, :] - obstacles[None, :, :2]
+        distance = np.sqrt(np.einsum("ijk,ijk->ij", gap, gap))
+        hit = distance < rad[:, None] + obstacles[None, :, 2] - _OVERLAP_TOL
+        if hit.any():
+            i, j = (int(v) for v in np.argwhere(hit)[0])
+            x, y, r = obstacles[j]
+            return (
+                f"robot {request.agents[i].id} overlaps obstacle {j} "
+                f"(at ({x:g}, {y:g}), radius {r:g}) at the start"
+            )
+    return None
+
+
+def _angles(value: Any, owner: str) -> tuple[float, ...]:
+    if isinstance(value, str | bytes) or not isinstance(value, Iterable):
+        raise TypeError(f"{owner}: detour_angles must be a sequence of degrees")
+    angles: list[float] = []
+    for item in value:
+        if isinstance(item, bool) or not isinstance(item, int | float):
+            raise TypeError(f"{owner}: detour_angles must hold numbers, got {item!r}")
+        if not 0.0 < float(item) <= 180.0:
+            raise ValueError(f"{owner}: detour angle {item!r} is not in (0, 180] degrees")
+        angles.append(float(item))
+    return tuple(angles)
+
+
+def _flag(value: Any, name: str, owner: str) -> bool:
+    if not isinstance(value, bool):
+        raise TypeError(f"{owner}: {name} must be a bool, got {value!r}")
+    return value
+
+
+def _length(value: Any, name: str, owner: str) -> float | None:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise TypeError(f"{owner}: {name} must be a number ≥ 0, got {value!r}")
+    if not math.isfinite(float(value)) or float(value) < 0.0:
+        raise ValueError(f"{owner}: {name} must be a finite number ≥ 0, got {value!r}")
+    return float(value)

@@ -1,0 +1,64 @@
+"""Perceive: what the robot reads off its own sensors and the task announcements."""
+
+from __future__ import annotations
+
+from py_trees.ports import PortInformation as Port
+
+from ..planning import RobotInfo, TaskInfo
+from .base import S, SassBehaviour
+
+
+class PerceiveWorld(SassBehaviour):
+    """Write the robot's own state, the released tasks and the epoch to the blackboard."""
+
+    DESCRIPTION = "Reads the robot's own state and the task announcements."
+    INPUT_PORTS = {"task": Port(int, default_value=0, description="current task id, 0 = none")}
+    OUTPUT_PORTS = {
+        "self": Port(RobotInfo, description="this robot's datum"),
+        "tasks": Port(tuple, description="released, unfinished tasks, most urgent first"),
+        "epoch": Port(int, description="changes when tasks or live robots change"),
+        "battery": Port(float, description="battery level in percent"),
+    }
+
+    def update(self) -> S:
+        io = self.io
+        self._set_output("self", io.sense(self.get_input("task")))
+        self._set_output("tasks", io.released_tasks())
+        self._set_output("epoch", io.epoch())
+        self._set_output("battery", io.battery)
+        return S.SUCCESS
+
+
+class AssessNeeds(SassBehaviour):
+    """Write whether each level of the needs hierarchy is met (SPEC §3)."""
+
+    DESCRIPTION = "Evaluates safety, basic, capability and teaming needs."
+    INPUT_PORTS = {
+        "battery": Port(float, description="battery level in percent"),
+        "tasks": Port(tuple, description="released tasks"),
+        "task": Port(int, default_value=0, description="current task id, 0 = none"),
+        "critical_battery": Port(float, default_value=0.0,
+                                 description="below this the basic need is unmet"),
+    }
+    OUTPUT_PORTS = {
+        "safety_met": Port(bool, description="no disc in contact"),
+        "basic_met": Port(bool, description="battery above the critical level"),
+        "capability_met": Port(bool, description="robot can do its task"),
+        "teaming_met": Port(bool, description="no released task needs the team"),
+    }
+
+    def update(self) -> S:
+        io = self.io
+        io.critical_battery = self.get_input("critical_battery")
+        gap, _ = io.nearest_clearance()
+        self._set_output("safety_met", gap >= -1e-9)
+        self._set_output("basic_met", self.get_input("battery") > self.get_input("critical_battery"))
+        tasks: tuple[TaskInfo, ...] = self.get_input("tasks")
+        mine = self.get_input("task")
+        ok = True
+        for t in tasks:
+            if t.id == mine:
+                ok = t.capabilities <= io.capabilities
+        self._set_output("capability_met", ok)
+        self._set_output("teaming_met", not tasks)
+        return S.SUCCESS

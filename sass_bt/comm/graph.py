@@ -1,0 +1,138 @@
+"""The communication graph: who can hear whom, and how far information must travel.
+
+Robots talk only to neighbours within radio range (SPEC §4). A link needs both ends to reach
+each other, so the edge i–j exists iff ``|p_i - p_j| <= min(range_i, range_j)``. The hop
+eccentricity of a robot is the number of DCM rounds it needs without loss, which is why it is
+exposed here as the reference the DCM tests compare against.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import sparse
+from scipy.sparse import csgraph
+from scipy.spatial import cKDTree
+
+__all__ = ["as_adjacency", "components", "eccentricities", "unit_disk_graph"]
+
+
+def unit_disk_graph(positions: ArrayLike, ranges: ArrayLike | float) -> sparse.csr_array:
+    """Symmetric boolean adjacency of the unit-disk graph of ``positions`` (shape ``(n, d)``).
+
+    ``ranges`` is one radio range for everyone or one per robot. A k-d tree finds the candidate
+    pairs within the largest range, so the cost grows with the number of links, not with n².
+    """
+    points = np.asarray(positions, dtype=float)
+    if points.ndim == 1:
+        points = points.reshape(-1, 1) if points.size else points.reshape(0, 1)
+    if points.ndim != 2:
+        raise ValueError(f"positions must have shape (n, d), got {points.shape}")
+    n = points.shape[0]
+    radii = np.broadcast_to(np.asarray(ranges, dtype=float), (n,)) if n else np.zeros(0)
+    if np.isnan(radii).any() or (radii < 0).any():
+        raise ValueError("ranges must be non-negative numbers")
+    if not np.isfinite(points).all():
+        raise ValueError("positions must be finite")
+    if n < 2:
+        return sparse.csr_array((n, n), dtype=bool)
+
+    # Query slightly beyond the largest range so that the exact test below, not the tree's own
+    # rounding, decides the boundary cases.
+    reach = float(radii.max())
+    reach = reach * (1.0 + 1e-9) + 1e-12 if np.isfinite(reach) else np.inf
+    pairs = cKDTree(points).query_pairs(r=reach, output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    distance = np.sqrt(((points[i] - points[j]) ** 2).sum(axis=1))
+    keep = distance <= np.minimum(radii[i], radii[j])
+    i, j = i[keep], j[keep]
+    rows = np.concatenate([i, j])
+    cols = np.concatenate([j, i])
+    data = np.ones(rows.size, dtype=bool)
+    return sparse.csr_array((data, (rows, cols)), shape=(n, n))
+
+
+def as_adjacency(adjacency: ArrayLike | sparse.sparray | sparse.spmatrix) -> sparse.csr_array:
+    """Canonical boolean CSR form: sorted indices, no duplicates, no zeros, no self-loops.
+
+    Symmetry is a precondition, not checked: checking it costs more than a DCM exchange.
+    """
+    graph = adjacency if isinstance(adjacency, sparse.csr_array) else sparse.csr_array(adjacency)
+    if graph.ndim != 2 or graph.shape[0] != graph.shape[1]:
+        raise ValueError(f"adjacency must be square, got shape {graph.shape}")
+    if graph.dtype != np.bool_:
+        graph = graph.astype(bool)  # drops explicit zeros' meaning; eliminated below
+    copied = False
+    if not graph.has_canonical_format:
+        graph = graph.copy()
+        copied = True
+        graph.sum_duplicates()
+    if graph.nnz and not graph.data.all():
+        if not copied:
+            graph = graph.copy()
+            copied = True
+        graph.eliminate_zeros()
+    n = graph.shape[0]
+    if graph.nnz:
+        rows = np.repeat(np.arange(n), np.diff(graph.indptr))
+        loops = rows == graph.indices
+        if loops.any():
+            keep = ~loops
+            kept_rows = rows[keep]
+            indptr = np.zeros(n + 1, dtype=graph.indptr.dtype)
+            np.cumsum(np.bincount(kept_rows, minlength=n), out=indptr[1:])
+            graph = sparse.csr_array((graph.data[keep], graph.indices[keep], indptr), shape=(n, n))
+    return graph
+
+
+def components(
+    adjacency: ArrayLike | sparse.sparray | sparse.spmatrix, *, symmetric: bool = False
+) -> NDArray[np.int32]:
+    """Connected-component label of each robot (labels are 0..k-1).
+
+    ``symmetric=True`` promises a canonical symmetric graph without self-loops (what
+    ``as_adjacency`` returns for an undirected graph). It is then labelled without building the
+    transpose, which is most of the cost: this runs once per DCM exchange, i.e. every tick.
+    """
+    graph = adjacency if isinstance(adjacency, sparse.csr_array) else sparse.csr_array(adjacency)
+    n = graph.shape[0]
+    if n == 0:
+        return np.zeros(0, dtype=np.int32)
+    if not symmetric:
+        _, labels = csgraph.connected_components(graph, directed=False)
+        return labels.astype(np.int32, copy=False)
+    if graph.nnz == n * (n - 1):  # complete graph: the paper's fully connected runs
+        return np.zeros(n, dtype=np.int32)
+    # On a symmetric graph the strong components are the components. A float csr_matrix is
+    # what csgraph works on internally, so handing it one skips a validating copy.
+    weights = sparse.csr_matrix(
+        (np.ones(graph.nnz), graph.indices, graph.indptr), shape=graph.shape
+    )
+    _, labels = csgraph.connected_components(weights, directed=True, connection="strong")
+    return labels.astype(np.int32, copy=False)
+
+
+def eccentricities(adjacency: ArrayLike | sparse.sparray | sparse.spmatrix) -> NDArray[np.int64]:
+    """Hop eccentricity of each robot within its own component (0 for an isolated robot).
+
+    A clique component (every member adjacent to every other) is answered without a search,
+    because the paper's runs are fully connected and n = 1000 then has a million links.
+    """
+    graph = as_adjacency(adjacency)
+    n = graph.shape[0]
+    ecc = np.zeros(n, dtype=np.int64)
+    if n == 0:
+        return ecc
+    labels = components(graph, symmetric=True)
+    sizes = np.bincount(labels)
+    degree = np.diff(graph.indptr)
+    is_clique = np.bincount(labels, weights=degree != sizes[labels] - 1) == 0
+    for label in np.flatnonzero(sizes > 1):
+        members = np.flatnonzero(labels == label)
+        if is_clique[label]:
+            ecc[members] = 1
+            continue
+        sub = graph[members][:, members]
+        hops = csgraph.shortest_path(sub, directed=False, unweighted=True)
+        ecc[members] = hops.max(axis=1).astype(np.int64)
+    return ecc

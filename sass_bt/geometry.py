@@ -1,0 +1,379 @@
+"""Collision geometry of disc robots on the canvas plane (y grows downwards).
+
+Everything here is vectorised numpy/scipy so that a thousand robots cost milliseconds: the
+behaviours and planners call these functions instead of looping over pairs. A robot's motion
+during one tick is a straight segment from ``p`` to ``p + d`` at constant velocity, with all
+robots moving simultaneously over ``t ∈ [0, 1]``; a static robot has ``d = (0, 0)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+from scipy.spatial import cKDTree
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+_EMPTY_PAIRS_SHAPE = (0, 2)
+
+
+def _points(values: ArrayLike, name: str) -> FloatArray:
+    array = np.asarray(values, dtype=float)
+    if array.ndim != 2 or array.shape[1] != 2:
+        raise ValueError(f"{name} must have shape (n, 2), got {array.shape}")
+    return array
+
+
+def _empty_pairs() -> IntArray:
+    return np.empty(_EMPTY_PAIRS_SHAPE, dtype=np.intp)
+
+
+# --------------------------------------------------------------------------- shapes
+
+
+def polygon_vertices(center: ArrayLike, radius: float, n: int) -> FloatArray:
+    """The ``n`` vertices of a regular polygon on a circle, North first, then clockwise.
+
+    Clockwise as seen on the screen: with y growing downwards, vertex ``k`` sits at angle
+    ``θ = 2πk/n`` measured from North towards East, ``(cx + r sin θ, cy − r cos θ)``.
+    """
+    if n < 1:
+        raise ValueError(f"a polygon needs at least one vertex, got n={n}")
+    cx, cy = np.asarray(center, dtype=float).reshape(2)
+    theta = 2.0 * np.pi * np.arange(n) / n
+    return np.column_stack((cx + radius * np.sin(theta), cy - radius * np.cos(theta)))
+
+
+# --------------------------------------------------------------------------- motion
+
+
+def min_distance_during_motion(
+    p_a: ArrayLike, d_a: ArrayLike, p_b: ArrayLike, d_b: ArrayLike
+) -> float | FloatArray:
+    """``min over t ∈ [0, 1]`` of ``|(p_a + t d_a) − (p_b + t d_b)|``, in closed form.
+
+    The arguments broadcast against each other along their leading axes (the last axis holds
+    ``x, y``); a float comes back when every argument is a single point.
+    """
+    rel = np.asarray(p_a, dtype=float) - np.asarray(p_b, dtype=float)
+    vel = np.asarray(d_a, dtype=float) - np.asarray(d_b, dtype=float)
+    rel, vel = np.broadcast_arrays(rel, vel)
+    speed2 = np.einsum("...i,...i->...", vel, vel)
+    approach = -np.einsum("...i,...i->...", rel, vel)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(speed2 > 0.0, approach / np.where(speed2 > 0.0, speed2, 1.0), 0.0)
+    t = np.clip(t, 0.0, 1.0)
+    closest = rel + t[..., None] * vel
+    distance = np.sqrt(np.einsum("...i,...i->...", closest, closest))
+    if distance.ndim == 0:
+        return float(distance)
+    return distance
+
+
+def _pair_min_distance(positions: FloatArray, steps: FloatArray, pairs: IntArray) -> FloatArray:
+    i, j = pairs[:, 0], pairs[:, 1]
+    result = min_distance_during_motion(positions[i], steps[i], positions[j], steps[j])
+    return np.atleast_1d(np.asarray(result, dtype=float))
+
+
+def _candidate_pairs(positions: FloatArray, reach: float) -> IntArray:
+    """Pairs ``i < j`` whose centres lie within ``reach``, sorted lexicographically."""
+    if len(positions) < 2:
+        return _empty_pairs()
+    # Inflate the radius by a hair so that rounding never prunes a pair on the boundary.
+    radius = reach * (1.0 + 1e-9) + 1e-9
+    pairs = cKDTree(positions).query_pairs(r=radius, output_type="ndarray")
+    if len(pairs) == 0:
+        return _empty_pairs()
+    pairs = np.sort(pairs.astype(np.intp), axis=1)
+    order = np.lexsort((pairs[:, 1], pairs[:, 0]))
+    return pairs[order]
+
+
+def potential_conflicts(
+    positions: ArrayLike, steps: ArrayLike, radii: ArrayLike, margin: float = 0.0
+) -> IntArray:
+    """Pairs ``i < j`` whose simultaneous motions come closer than ``r_i + r_j + margin``.
+
+    A k-d tree prunes to pairs whose centres start within ``2·max_r + 2·max_step + margin``
+    (no other pair can meet), then the exact swept test decides. Rows are sorted.
+    """
+    pos = _points(positions, "positions")
+    stp = _points(steps, "steps")
+    rad = np.broadcast_to(np.asarray(radii, dtype=float), (len(pos),))
+    if len(pos) < 2:
+        return _empty_pairs()
+    max_step = float(np.sqrt(np.einsum("ij,ij->i", stp, stp)).max())
+    reach = 2.0 * float(rad.max()) + 2.0 * max_step + margin
+    candidates = _candidate_pairs(pos, reach)
+    if len(candidates) == 0:
+        return candidates
+    limit = rad[candidates[:, 0]] + rad[candidates[:, 1]] + margin
+    close = _pair_min_distance(pos, stp, candidates) < limit
+    return candidates[close]
+
+
+def overlaps(positions: ArrayLike, radii: ArrayLike, tol: float = 1e-9) -> IntArray:
+    """Pairs ``i < j`` that overlap now: centre distance ``< r_i + r_j − tol``."""
+    pos = _points(positions, "positions")
+    rad = np.broadcast_to(np.asarray(radii, dtype=float), (len(pos),))
+    if len(pos) < 2:
+        return _empty_pairs()
+    candidates = _candidate_pairs(pos, 2.0 * float(rad.max()))
+    if len(candidates) == 0:
+        return candidates
+    gap = pos[candidates[:, 0]] - pos[candidates[:, 1]]
+    distance = np.sqrt(np.einsum("ij,ij->i", gap, gap))
+    limit = rad[candidates[:, 0]] + rad[candidates[:, 1]] - tol
+    return candidates[distance < limit]
+
+
+def step_toward(positions: ArrayLike, goals: ArrayLike, step: ArrayLike) -> FloatArray:
+    """The straight step of length ``min(step, distance to goal)`` of each robot.
+
+    ``step`` is one length for all or one per robot; a robot on its goal gets ``(0, 0)``.
+    """
+    pos = _points(positions, "positions")
+    goal = _points(goals, "goals")
+    delta = goal - pos
+    distance = np.sqrt(np.einsum("ij,ij->i", delta, delta))
+    length = np.minimum(np.broadcast_to(np.asarray(step, dtype=float), distance.shape), distance)
+    scale = np.divide(length, distance, out=np.zeros_like(distance), where=distance > 0.0)
+    return delta * scale[:, None]
+
+
+def resolve_safety(
+    positions: ArrayLike, steps: ArrayLike, radii: ArrayLike, *, margin: float = 0.0
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """The last-resort safety guard: hold robots still until no potential conflict is left.
+
+    In every conflicting pair the lower-priority robot (higher index) is held, or the mover
+    when the other one already stands still. Holding a robot can only create conflicts with
+    pairs already within the first pruning radius, so the candidate pairs are found once and
+    re-tested until stable. Every round holds at least one mover, so it ends within ``n``
+    rounds; when all stand still only pre-existing overlaps can remain. Returns the new steps
+    and the mask of robots this guard held.
+    """
+    pos = _points(positions, "positions")
+    stp = _points(steps, "steps").copy()
+    rad = np.broadcast_to(np.asarray(radii, dtype=float), (len(pos),))
+    held = np.zeros(len(pos), dtype=bool)
+    if len(pos) < 2:
+        return stp, held
+    max_step = float(np.sqrt(np.einsum("ij,ij->i", stp, stp)).max())
+    candidates = _candidate_pairs(pos, 2.0 * float(rad.max()) + 2.0 * max_step + margin)
+    limit = rad[candidates[:, 0]] + rad[candidates[:, 1]] + margin
+    while len(candidates):
+        conflict = candidates[_pair_min_distance(pos, stp, candidates) < limit]
+        moving = np.any(stp != 0.0, axis=1)
+        low, high = conflict[:, 0], conflict[:, 1]
+        target = np.where(moving[high], high, low)
+        target = target[moving[target]]
+        if len(target) == 0:
+            break
+        stp[target] = 0.0
+        held[target] = True
+    return stp, held
+
+
+# --------------------------------------------------------------------------- conflict sets
+
+
+class UnionFind:
+    """Disjoint sets over ``0 … n−1`` with path compression and union by rank."""
+
+    def __init__(self, n: int) -> None:
+        self.parent = list(range(n))
+        self.rank = [0] * n
+
+    def __len__(self) -> int:
+        return len(self.parent)
+
+    def find(self, i: int) -> int:
+        parent = self.parent
+        root = i
+        while parent[root] != root:
+            root = parent[root]
+        while parent[i] != root:
+            parent[i], i = root, parent[i]
+        return root
+
+    def union(self, i: int, j: int) -> bool:
+        """Merge the sets of ``i`` and ``j``; ``False`` if they were already one."""
+        root_i, root_j = self.find(i), self.find(j)
+        if root_i == root_j:
+            return False
+        if self.rank[root_i] < self.rank[root_j]:
+            root_i, root_j = root_j, root_i
+        self.parent[root_j] = root_i
+        if self.rank[root_i] == self.rank[root_j]:
+            self.rank[root_i] += 1
+        return True
+
+    def groups(self) -> list[list[int]]:
+        """Every set, members ascending, sets ordered by their smallest member."""
+        by_root: dict[int, list[int]] = {}
+        for i in range(len(self.parent)):
+            by_root.setdefault(self.find(i), []).append(i)
+        return sorted(by_root.values(), key=lambda members: members[0])
+
+
+def conflict_sets(n: int, pairs: ArrayLike) -> list[IntArray]:
+    """The connected sets of size ≥ 2 of the conflict graph, in a deterministic order.
+
+    Each set is sorted by index and the list by smallest member, so every robot that merges
+    the same pairs agrees on the same sets.
+    """
+    edges = np.asarray(pairs, dtype=np.intp).reshape(-1, 2)
+    if len(edges) and (edges.min() < 0 or edges.max() >= n):
+        raise ValueError(f"pair index out of range 0..{n - 1}")
+    union_find = UnionFind(n)
+    for i, j in edges.tolist():
+        union_find.union(i, j)
+    return [
+        np.asarray(members, dtype=np.intp) for members in union_find.groups() if len(members) >= 2
+    ]
+
+
+# --------------------------------------------------------------------------- paths
+
+
+def segment_distances(start: ArrayLike, ends: ArrayLike, centers: ArrayLike) -> FloatArray:
+    """Distance from every centre to every segment ``start → ends[m]``, shape ``(m, k)``."""
+    a = np.asarray(start, dtype=float).reshape(2)
+    b = np.asarray(ends, dtype=float).reshape(-1, 2)
+    c = np.asarray(centers, dtype=float).reshape(-1, 2)
+    d = b - a
+    w = c - a
+    length2 = np.einsum("mi,mi->m", d, d)
+    along = w @ d.T  # (k, m)
+    t = np.divide(along, length2, out=np.zeros_like(along), where=length2 > 0.0)
+    t = np.clip(t, 0.0, 1.0).T  # (m, k)
+    gap = c[None, :, :] - (a + t[..., None] * d[:, None, :])
+    return np.sqrt(np.einsum("mki,mki->mk", gap, gap))
+
+
+def _expand_box(
+    lo: FloatArray, hi: FloatArray, centers: FloatArray, radii: FloatArray, pad: float
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+    """Grow the box until it holds, with ``pad`` to spare, every disc that touches it."""
+    inside = np.zeros(len(centers), dtype=bool)
+    while True:
+        nearest = np.clip(centers, lo, hi)
+        gap = centers - nearest
+        touching = np.einsum("ij,ij->i", gap, gap) <= (radii + pad) ** 2
+        if not np.any(touching & ~inside):
+            return lo, hi, inside
+        inside |= touching
+        lo = np.minimum(lo, (centers[inside] - radii[inside, None]).min(axis=0) - pad)
+        hi = np.maximum(hi, (centers[inside] + radii[inside, None]).max(axis=0) + pad)
+
+
+def waypoint_around_discs(
+    start: ArrayLike,
+    goal: ArrayLike,
+    centers: ArrayLike,
+    radii: ArrayLike,
+    *,
+    resolution: float,
+    max_cells: int = 250_000,
+) -> FloatArray | None:
+    """The farthest point of a shortest path from ``start`` to ``goal`` that ``start`` sees.
+
+    ``centers``/``radii`` are static discs already grown by the mover's own radius (its
+    configuration space), so the mover is a point. Without a disc on the straight segment
+    the answer is ``goal`` itself. Otherwise a Dijkstra search on a grid of spacing
+    ``resolution`` (aligned so that ``goal`` is a node, and spanning every disc cluster that
+    touches the start–goal box) finds the shortest path, and string pulling returns its
+    farthest vertex visible from ``start`` along a clear segment. Steering at it each tick is a
+    navigation function: unlike a purely local detour it has no dead end in a pocket between
+    discs. ``None`` means the goal cannot be reached (it lies inside a disc or is walled in).
+    """
+    a = np.asarray(start, dtype=float).reshape(2)
+    g = np.asarray(goal, dtype=float).reshape(2)
+    c = np.asarray(centers, dtype=float).reshape(-1, 2)
+    r = np.broadcast_to(np.asarray(radii, dtype=float), (len(c),))
+    if len(c) == 0 or np.all(segment_distances(a, g, c)[0] >= r):
+        return g
+    h = float(resolution)
+    if not h > 0.0:
+        raise ValueError(f"resolution must be > 0, got {resolution!r}")
+    lo, hi, inside = _expand_box(
+        np.minimum(a, g) - 2.0 * h, np.maximum(a, g) + 2.0 * h, c, r, 2.0 * h
+    )
+    c, r = c[inside], r[inside]
+    span = hi - lo
+    cells = float(np.prod(span / h + 1.0))
+    if cells > max_cells:
+        h *= float(np.sqrt(cells / max_cells))
+    i_lo = np.floor((lo - g) / h).astype(int)
+    i_hi = np.ceil((hi - g) / h).astype(int)
+    nx, ny = int(i_hi[0] - i_lo[0] + 1), int(i_hi[1] - i_lo[1] + 1)
+    xs = g[0] + h * np.arange(i_lo[0], i_hi[0] + 1)
+    ys = g[1] + h * np.arange(i_lo[1], i_hi[1] + 1)
+
+    free = np.ones((ny, nx), dtype=bool)
+    for (cx, cy), cr in zip(c, r, strict=True):
+        x0, x1 = np.searchsorted(xs, (cx - cr, cx + cr))
+        y0, y1 = np.searchsorted(ys, (cy - cr, cy + cr))
+        dx = xs[x0:x1] - cx
+        dy = ys[y0:y1] - cy
+        free[y0:y1, x0:x1] &= dy[:, None] ** 2 + dx[None, :] ** 2 >= cr * cr
+    goal_node = int(-i_lo[1] * nx - i_lo[0])
+    if not free.flat[goal_node]:
+        return None
+
+    index = np.arange(nx * ny).reshape(ny, nx)
+    rows: list[IntArray] = []
+    cols: list[IntArray] = []
+    weights: list[FloatArray] = []
+    for (sy, sx), w in (
+        ((0, 1), h),
+        ((1, 0), h),
+        ((1, 1), h * np.sqrt(2)),
+        ((1, -1), h * np.sqrt(2)),
+    ):
+        ya, yb = slice(0, ny - sy), slice(sy, ny)
+        xa, xb = (
+            (slice(0, nx - sx), slice(sx, nx)) if sx >= 0 else (slice(-sx, nx), slice(0, nx + sx))
+        )
+        both = free[ya, xa] & free[yb, xb]
+        rows.append(index[ya, xa][both])
+        cols.append(index[yb, xb][both])
+        weights.append(np.full(int(both.sum()), w))
+    graph = coo_matrix(
+        (np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
+        shape=(nx * ny, nx * ny),
+    ).tocsr()
+    cost, pred = dijkstra(graph, directed=False, indices=goal_node, return_predecessors=True)
+
+    # Enter the grid at a nearby node seen from the start, the one with the shortest total.
+    ix = np.clip(np.round((a[0] - xs[0]) / h).astype(int) + np.arange(-2, 3), 0, nx - 1)
+    iy = np.clip(np.round((a[1] - ys[0]) / h).astype(int) + np.arange(-2, 3), 0, ny - 1)
+    near = np.unique(index[np.ix_(iy, ix)].ravel())
+    near = near[np.isfinite(cost[near])]
+    if len(near) == 0:
+        return None
+    points = np.column_stack((xs[near % nx], ys[near // nx]))
+    seen = np.all(segment_distances(a, points, c) >= r, axis=1)
+    if not seen.any():
+        return None
+    near, points = near[seen], points[seen]
+    total = np.hypot(*(points - a).T) + cost[near]
+    node = int(near[np.argmin(total)])
+
+    path = [node]
+    while path[-1] != goal_node:
+        path.append(int(pred[path[-1]]))
+    nodes = np.asarray(path)
+    vertices = np.column_stack((xs[nodes % nx], ys[nodes // nx]))
+    vertices[-1] = g
+    clear = np.all(segment_distances(a, vertices, c) >= r, axis=1)
+    blocked = np.flatnonzero(~clear)
+    last = len(vertices) - 1 if len(blocked) == 0 else max(int(blocked[0]) - 1, 0)
+    if np.hypot(*(vertices[last] - a)) < 1e-9 and last + 1 < len(vertices):
+        last += 1
+    return vertices[last]

@@ -1,0 +1,103 @@
+"""The radio: robots post data on a topic, DCM spreads it, each robot reads what reached it.
+
+An exchange is synchronous: every robot that posted on a topic in this deliberation round
+takes part; the medium runs DCM over the communication graph restricted to them, charges
+each participant its rounds, and fills each participant's inbox with the data it now holds
+(its own first, then the others by robot id).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections import defaultdict
+from typing import Any
+
+import numpy as np
+
+from .comm.dcm import dcm
+from .comm.graph import unit_disk_graph
+from .world import World
+
+
+@dataclasses.dataclass
+class CommStats:
+    exchanges: int = 0
+    rounds: int = 0
+    messages: int = 0
+    lost: int = 0
+    retried: int = 0
+    incomplete: int = 0
+
+
+@dataclasses.dataclass(frozen=True)
+class Delivery:
+    """What one robot holds after an exchange: ``(robot_id, datum)`` pairs, itself first."""
+
+    items: tuple[tuple[int, Any], ...]
+    complete: bool
+    participants: int
+
+
+class Medium:
+    def __init__(self, world: World, *, rng: np.random.Generator) -> None:
+        self.world = world
+        self.rng = rng
+        self.settings = world.scenario.comm
+        self.stats = CommStats()
+        self._posts: dict[str, dict[int, tuple[Any, float | None]]] = defaultdict(dict)
+        self._inbox: dict[tuple[int, str], Delivery] = {}
+
+    def post(self, k: int, topic: str, datum: Any, *, reach: float | None = None,
+             hops: int | None = None) -> None:
+        """Robot ``k`` offers ``datum`` on ``topic``; ``reach`` caps the link length."""
+        self._posts[topic][k] = (datum, reach if hops is None else -float(hops))
+
+    def take(self, k: int, topic: str) -> Delivery | None:
+        return self._inbox.pop((k, topic), None)
+
+    def pending(self) -> bool:
+        return bool(self._posts)
+
+    def exchange(self) -> set[int]:
+        """Run every posted exchange; return the robots that received something."""
+        delivered: set[int] = set()
+        w = self.world
+        for topic in sorted(self._posts):
+            posts = self._posts[topic]
+            idx = np.array(sorted(k for k in posts if w.alive[k]), dtype=np.int64)
+            if len(idx) == 0:
+                continue
+            tag = next(iter(posts.values()))[1]
+            hops = int(-tag) if tag is not None and tag < 0 else None
+            reach = tag if tag is not None and tag > 0 else None
+            ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
+            adj = unit_disk_graph(w.position[idx], ranges)
+            res = dcm(adj, loss=self.settings.loss, rng=self.rng,
+                      max_rounds=hops or self.settings.max_rounds,
+                      patience=self.settings.patience)
+            w.charge_comm(idx, res.rounds)
+            st = self.stats
+            st.exchanges += 1
+            st.rounds += int(res.total_rounds)
+            st.messages += int(res.messages)
+            st.lost += int(res.lost)
+            st.retried += int(res.retried)
+            st.incomplete += int(np.count_nonzero(~res.complete)) if hops is None else 0
+            data = [posts[int(k)][0] for k in idx]
+            ids = (idx + 1).tolist()
+            knowledge = res.knowledge
+            for row, k in enumerate(idx.tolist()):
+                if not w.alive[k]:
+                    continue
+                cols = np.flatnonzero(knowledge[row]).tolist()
+                items = [(ids[row], data[row])]
+                items.extend((ids[c], data[c]) for c in cols if c != row)
+                self._inbox[(k, topic)] = Delivery(tuple(items), bool(res.complete[row]),
+                                                   len(idx))
+                delivered.add(k)
+        self._posts.clear()
+        return delivered
+
+    def end_tick(self) -> None:
+        """Data not read by the end of a tick is stale: drop it."""
+        self._inbox.clear()

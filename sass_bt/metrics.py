@@ -1,0 +1,28 @@
+"""Measurement, kept apart from behaviour: counts of events that robots report."""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Hashable
+
+
+class Metrics:
+    """Event counts. A keyed event is counted once per (tick, event, key): when every
+    member of a group detects the same conflict, it is one conflict."""
+
+    def __init__(self) -> None:
+        self.counts: Counter[str] = Counter()
+        self._seen: set[tuple[int, str, Hashable]] = set()
+        self.tick = 0
+
+    def new_tick(self, tick: int) -> None:
+        self.tick = tick
+        self._seen.clear()
+
+    def report(self, event: str, key: Hashable, count: int, *, robot: int) -> None:
+        if key is not None:
+            mark = (self.tick, event, key)
+            if mark in self._seen:
+                return
+            self._seen.add(mark)
+        self.counts[event] += count

@@ -1,0 +1,133 @@
+"""A robot's handle on the world: its sensors, its radio and its actuators.
+
+Behaviours get this object through ``tree.setup(robot=...)`` (the py_trees way to hand a
+node its hardware) and never touch the world or another robot directly.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .medium import Delivery
+from .negotiation import SortKey, law_keys
+from .planning import Point, RobotInfo, TaskInfo
+
+if TYPE_CHECKING:
+    from .simulation import Simulation
+
+
+class RobotInterface:
+    """Robot ``index`` (id ``index + 1``) as its own tree sees it."""
+
+    def __init__(self, sim: Simulation, index: int) -> None:
+        self._sim = sim
+        self.index = index
+        self.id = index + 1
+        self.stage = "idle"
+        self.wants_round = False
+        self.asleep = False
+        self.slept_epoch = -1
+        self.critical_battery = 0.0
+
+    # -------------------------------------------------------------- perception
+
+    def sense(self, task: int = 0) -> RobotInfo:
+        w = self._sim.world
+        k = self.index
+        pos = w.position[k]
+        return RobotInfo(
+            id=self.id,
+            position=(float(pos[0]), float(pos[1])),
+            battery=float(w.battery[k]),
+            capabilities=w.capabilities[k],
+            task=task or None,
+            radius=float(w.radius[k]),
+        )
+
+    @property
+    def position(self) -> np.ndarray:
+        return self._sim.world.position[self.index]
+
+    @property
+    def battery(self) -> float:
+        return float(self._sim.world.battery[self.index])
+
+    @property
+    def step_length(self) -> float:
+        return float(self._sim.world.step_length[self.index])
+
+    @property
+    def radius(self) -> float:
+        return float(self._sim.world.radius[self.index])
+
+    @property
+    def capabilities(self) -> frozenset[str]:
+        return self._sim.world.capabilities[self.index]
+
+    def released_tasks(self) -> tuple[TaskInfo, ...]:
+        """Tasks announced and not yet finished, most urgent first."""
+        return self._sim.task_infos()
+
+    def epoch(self) -> int:
+        """Changes whenever the set of tasks or of live robots this robot knows changes."""
+        return self._sim.epoch
+
+    def nearest_clearance(self) -> tuple[float, np.ndarray]:
+        """Gap to the nearest other disc (negative = overlap) and the direction away from it."""
+        return self._sim.clearance(self.index)
+
+    def static_neighbours(self, reach: float) -> tuple[tuple[float, float, float], ...]:
+        """Discs within ``reach`` that are not routing this tick (seen by the robot's sensors)."""
+        return self._sim.static_neighbours(self.index, reach)
+
+    def priority_keys(self) -> list[SortKey]:
+        sc = self._sim.scenario
+        return law_keys(sc.law, task_rank=self._sim.task_rank,
+                        battery_resolution=sc.negotiation.battery_resolution)
+
+    # -------------------------------------------------------------- radio
+
+    def post(self, topic: str, datum: Any, *, reach: float | None = None,
+             hops: int | None = None) -> None:
+        self._sim.medium.post(self.index, topic, datum, reach=reach, hops=hops)
+
+    def take(self, topic: str) -> Delivery | None:
+        return self._sim.medium.take(self.index, topic)
+
+    def request_round(self) -> None:
+        """Ask to be ticked again in this tick's next deliberation round."""
+        self.wants_round = True
+
+    def sleep(self) -> None:
+        """Nothing will change for this robot until the epoch or a need does: stop ticking
+        it until then (event-driven ticking; it keeps paying for standing still)."""
+        self.asleep = True
+        self.slept_epoch = self._sim.epoch
+
+    def request_replan(self) -> None:
+        """Announce that this robot's assignment no longer holds (a new epoch for all)."""
+        self._sim.bump_epoch(reason=f"robot {self.id} released its task")
+
+    # -------------------------------------------------------------- planning
+
+    def plan(self, kind: str, request: Hashable, planner: str = "") -> Any:
+        """Call this robot's planner of ``kind`` (pure, so equal requests share one answer)."""
+        return self._sim.call_planner(kind, request, planner)
+
+    # -------------------------------------------------------------- actuation
+
+    def command(self, step: Point) -> None:
+        self._sim.commands[self.index] = step
+
+    def set_assignment(self, task: int, goal: Point | None) -> None:
+        w = self._sim.world
+        w.assigned[self.index] = task
+        w.goal[self.index] = goal if goal is not None else (np.nan, np.nan)
+
+    # -------------------------------------------------------------- measurement
+
+    def report(self, event: str, key: Hashable = None, count: int = 1) -> None:
+        self._sim.metrics.report(event, key, count, robot=self.id)

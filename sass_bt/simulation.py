@@ -1,0 +1,275 @@
+"""The simulator: owns the world, the radio, the seeded RNG and one py_trees tree per robot.
+
+One tick: release tasks and failures; tick every live robot's tree; between deliberation
+rounds, run the exchanges the robots posted (DCM) and tick again the robots that wait on
+one; apply the commanded steps behind the safety guard; charge energy; advance the tasks'
+timers; record the trace.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+from collections.abc import Hashable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import py_trees
+from scipy.spatial import cKDTree
+
+from . import registry
+from .medium import Medium
+from .metrics import Metrics
+from .negotiation import task_ranks
+from .planning import TaskInfo
+from .robot import RobotInterface
+from .scenario import Scenario, resolve_path
+from .trace import Trace
+from .trees import build_tree, load_tree_file
+from .world import TaskStatus, World
+
+_SIM_IDS = itertools.count(1)
+STAGES = ("idle", "selection", "formation", "routing", "task", "safety", "basic",
+          "capability", "hold", "dead", "communicate", "selection-queue", "formation-queue")
+
+
+@dataclasses.dataclass
+class RunResult:
+    scenario: Scenario
+    status: str
+    ticks: int
+    summary: dict[str, Any]
+    trace: Trace
+
+
+class Simulation:
+    def __init__(self, scenario: Scenario, *, tree: str | Path | None = None) -> None:
+        self.scenario = scenario
+        self.world = World(scenario)
+        seeds = np.random.SeedSequence(scenario.seed).spawn(2)
+        self.medium = Medium(self.world, rng=np.random.default_rng(seeds[0]))
+        self.planner_rng = np.random.default_rng(seeds[1])
+        self.metrics = Metrics()
+        self.planners = {
+            kind: registry.create(kind, name, scenario.planner_params.get(kind))
+            for kind, name in scenario.planners.items()
+        }
+        self._extra_planners: dict[tuple[str, str], Any] = {}
+        self._cache: dict[tuple[str, str, Hashable], Any] = {}
+        self.epoch = 0
+        self.epoch_reasons: list[tuple[int, str]] = []
+        self.task_rank: dict[int, int] = {}
+        self._task_infos: tuple[TaskInfo, ...] = ()
+        tree_path = resolve_path(str(tree or scenario.tree), scenario.path)
+        self.tree_doc = load_tree_file(tree_path)
+        self.namespace = f"/sim_{next(_SIM_IDS)}"
+        n = self.world.n
+        self.robots = [RobotInterface(self, k) for k in range(n)]
+        self.trees: list[py_trees.behaviour.Behaviour] = []
+        for k, io in enumerate(self.robots):
+            root = build_tree(self.tree_doc, namespace=f"{self.namespace}/robot_{k + 1}")
+            for node in root.iterate():
+                node.setup(robot=io)
+            self.trees.append(root)
+        self.commands = np.zeros((n, 2))
+        self._alive_seen = int(n)
+        self._gap = np.full(n, np.inf)
+        self._away = np.zeros((n, 2))
+        self._routing = np.zeros(n, dtype=bool)
+        self.formation_records: list[tuple[int, int, float, float]] = []
+        self.trace = Trace(n)
+        self._refresh_tasks()
+
+    # ------------------------------------------------------------------ services
+
+    def _refresh_tasks(self) -> None:
+        active = self.world.active_tasks()
+        self.task_rank = task_ranks({t.spec.id: t.spec.priority for t in active})
+        infos = [
+            TaskInfo(id=t.spec.id, center=t.spec.center, radius=t.spec.radius,
+                     min_robots=t.spec.min_robots, priority=t.spec.priority,
+                     capabilities=t.spec.capabilities)
+            for t in active
+        ]
+        self._task_infos = tuple(sorted(infos, key=lambda t: self.task_rank[t.id]))
+
+    def task_infos(self) -> tuple[TaskInfo, ...]:
+        return self._task_infos
+
+    def bump_epoch(self, reason: str) -> None:
+        self.epoch += 1
+        self.epoch_reasons.append((self.world.tick, reason))
+        self._refresh_tasks()
+
+    def call_planner(self, kind: str, request: Hashable, planner: str = "") -> Any:
+        """Planners are pure, so robots asking the same question share one answer."""
+        key = (kind, planner, request)
+        hit = self._cache.get(key)
+        if hit is not None:
+            return hit
+        if planner:
+            inst = self._extra_planners.get((kind, planner))
+            if inst is None:
+                inst = registry.create(kind, planner)
+                self._extra_planners[(kind, planner)] = inst
+        else:
+            inst = self.planners[kind]
+        result = inst.plan(request, rng=self.planner_rng)
+        self._cache[key] = result
+        return result
+
+    def clearance(self, k: int) -> tuple[float, np.ndarray]:
+        return float(self._gap[k]), self._away[k]
+
+    def static_neighbours(self, k: int, reach: float) -> tuple[tuple[float, float, float], ...]:
+        w = self.world
+        d = np.hypot(*(w.position - w.position[k]).T)
+        mask = (d <= reach) & ~self._routing & w.alive
+        mask[k] = False
+        return tuple((float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j]))
+                     for j in np.flatnonzero(mask).tolist())
+
+    def _update_clearance(self) -> None:
+        w = self.world
+        alive = np.flatnonzero(w.alive)
+        self._gap[:] = np.inf
+        self._away[:] = 0.0
+        if len(alive) < 2:
+            return
+        pos = w.position[alive]
+        dist, idx = cKDTree(pos).query(pos, k=2)
+        j = alive[idx[:, 1]]
+        gap = dist[:, 1] - (w.radius[alive] + w.radius[j])
+        self._gap[alive] = gap
+        vec = w.position[alive] - w.position[j]
+        norm = np.maximum(np.linalg.norm(vec, axis=1), 1e-12)
+        self._away[alive] = vec / norm[:, None]
+
+    # ------------------------------------------------------------------ the loop
+
+    def step(self) -> None:
+        w = self.world
+        self.metrics.new_tick(w.tick)
+        self._cache.clear()
+        released = w.release_tasks()
+        failed = w.apply_failures()
+        alive_now = int(np.count_nonzero(w.alive))
+        if released:
+            self.bump_epoch("task released")
+        if failed or alive_now != self._alive_seen:
+            self.bump_epoch("robot lost")
+            self._alive_seen = alive_now
+        self.commands[:] = 0.0
+        self._routing[:] = False
+        self._update_clearance()
+        goal_before = w.goal.copy()
+        pending = [k for k in np.flatnonzero(w.alive).tolist() if self._awake(k)]
+        rounds = self.scenario.negotiation.rounds_per_tick
+        for _ in range(rounds):
+            for k in pending:
+                io = self.robots[k]
+                io.wants_round = False
+                io.asleep = False
+                self.trees[k].tick_once()
+            posted_route = self.medium._posts.get("route")
+            if posted_route:
+                self._routing[list(posted_route)] = True
+            delivered = self.medium.exchange()
+            again = {k for k in pending if self.robots[k].wants_round}
+            pending = sorted(k for k in delivered | again if w.alive[k])
+            if not pending:
+                break
+        self.medium.end_tick()
+        w.execute(self.commands)
+        self._record_formations(goal_before)
+        if w.advance_tasks():
+            # Its group stands by; the others carry on. Only a release or a loss reselects.
+            self._refresh_tasks()
+        if int(np.count_nonzero(w.alive)) != self._alive_seen:
+            self.bump_epoch("robot lost")
+            self._alive_seen = int(np.count_nonzero(w.alive))
+        self.trace.record(w, [self.robots[k].stage if w.alive[k] else "dead"
+                              for k in range(w.n)])
+        w.tick += 1
+
+    def _awake(self, k: int) -> bool:
+        """A sleeping robot wakes on a new epoch, a low battery or a disc in contact."""
+        io = self.robots[k]
+        if not io.asleep:
+            return True
+        w = self.world
+        if (io.slept_epoch != self.epoch or w.battery[k] <= io.critical_battery
+                or self._gap[k] < 0.0):
+            io.asleep = False
+            return True
+        return False
+
+    def _record_formations(self, goal_before: np.ndarray) -> None:
+        """Formation distance of each newly formed group against the optimum."""
+        from planners.hungarian import optimal_formation_distance
+
+        w = self.world
+        new = np.flatnonzero(np.any(goal_before != w.goal, axis=1) & ~np.isnan(w.goal[:, 0]))
+        for tid in sorted(set(w.assigned[new].tolist())):
+            if tid == 0:
+                continue
+            members = np.flatnonzero((w.assigned == tid) & w.alive)
+            if not np.all(np.isin(members, new)):
+                continue
+            start = w.position[members] - w.last_step[members]
+            planned = float(np.linalg.norm(start - w.goal[members], axis=1).sum())
+            best = optimal_formation_distance(start, w.goal[members])
+            self.formation_records.append((w.tick, tid, planned, best))
+
+    def run(self, *, progress: bool = False) -> RunResult:
+        from .summary import summarise
+
+        w = self.world
+        limit = self.scenario.tick_limit
+        bar = None
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=limit, desc=self.scenario.name, unit="tick", leave=False)
+        status = "tick_limit"
+        try:
+            while w.tick < limit:
+                self.step()
+                if bar is not None:
+                    bar.update(1)
+                if w.mission_done():
+                    status = "completed"
+                    break
+                if not w.alive.any():
+                    status = "all_dead"
+                    break
+        finally:
+            if bar is not None:
+                bar.close()
+            self.close()
+        summary = summarise(self, status)
+        return RunResult(self.scenario, status, w.tick, summary, self.trace)
+
+    def close(self) -> None:
+        """Drop this run's keys from py_trees' process-wide blackboard."""
+        storage = py_trees.blackboard.Blackboard.storage
+        prefix = self.namespace + "/"
+        for key in [k for k in storage if k.startswith(prefix)]:
+            py_trees.blackboard.Blackboard.unset(key)
+        for root in self.trees:
+            for node in root.iterate():
+                for client in getattr(node, "blackboards", []):
+                    py_trees.blackboard.Blackboard.clients.pop(client.id(), None)
+
+
+def run_scenario(scenario: Scenario, *, tree: str | Path | None = None,
+                 progress: bool = False) -> RunResult:
+    return Simulation(scenario, tree=tree).run(progress=progress)
+
+
+def task_status(world: World) -> dict[int, str]:
+    return {tid: t.status.value for tid, t in world.tasks.items()}
+
+
+__all__ = ["RunResult", "Simulation", "TaskStatus", "run_scenario"]

@@ -1,0 +1,178 @@
+"""The world: robot state as arrays, tasks and their release rules, execution and energy.
+
+The world owns the physics and the books; robots only read it through their
+:class:`~sass_bt.robot.RobotInterface` and act on it through commands.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+
+import numpy as np
+
+from . import geometry
+from .scenario import Scenario, TaskSpec
+
+
+class TaskStatus(enum.Enum):
+    PENDING = "pending"
+    ACTIVE = "active"
+    DONE = "done"
+
+
+@dataclasses.dataclass
+class TaskState:
+    spec: TaskSpec
+    status: TaskStatus = TaskStatus.PENDING
+    released_at: int | None = None
+    formed_ticks: int = 0
+    completed_at: int | None = None
+    first_formed_at: int | None = None
+
+
+@dataclasses.dataclass
+class Ledger:
+    """Energy books per robot: every percent that leaves a battery is written here."""
+
+    move: np.ndarray
+    idle: np.ndarray
+    comm: np.ndarray
+    distance: np.ndarray
+    comm_rounds: np.ndarray
+
+    @classmethod
+    def zeros(cls, n: int) -> Ledger:
+        return cls(*(np.zeros(n) for _ in range(4)), np.zeros(n, dtype=np.int64))
+
+
+class World:
+    """Robot arrays (index ``k`` is robot id ``k + 1``), tasks, the clock and the books."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.scenario = scenario
+        n = scenario.n_robots
+        self.n = n
+        self.ids = np.arange(1, n + 1)
+        self.position = scenario.positions.astype(float).copy()
+        self.battery = scenario.batteries.astype(float).copy()
+        self.initial_battery = self.battery.copy()
+        self.radius = scenario.radius.astype(float).copy()
+        self.step_length = scenario.step.astype(float).copy()
+        self.comm_range = np.full(n, scenario.comm.range)
+        self.capabilities = scenario.capabilities
+        self.alive = np.ones(n, dtype=bool)
+        self.died_at = np.full(n, -1, dtype=np.int64)
+        self.tasks = {t.id: TaskState(t) for t in scenario.tasks}
+        self.tick = 0
+        self.ledger = Ledger.zeros(n)
+        self.costs = scenario.energy
+        self.last_step = np.zeros((n, 2))
+        self.safety_holds = 0
+        self.goal = np.full((n, 2), np.nan)
+        self.assigned = np.zeros(n, dtype=np.int64)  # task id per robot, 0 = none
+        self._failures = {(f.tick, f.robot - 1) for f in scenario.failures}
+
+    # ------------------------------------------------------------------ tasks
+
+    def active_tasks(self) -> list[TaskState]:
+        return [t for t in self.tasks.values() if t.status is TaskStatus.ACTIVE]
+
+    def release_tasks(self) -> bool:
+        """Release the tasks due at this tick; True if anything changed."""
+        changed = False
+        for t in self.tasks.values():
+            if t.status is not TaskStatus.PENDING:
+                continue
+            spec = t.spec
+            due = spec.release_tick is not None and self.tick >= spec.release_tick
+            if spec.release_after is not None:
+                due = self.tasks[spec.release_after].status is TaskStatus.DONE and (
+                    spec.release_tick is None or self.tick >= spec.release_tick
+                )
+            if due:
+                t.status = TaskStatus.ACTIVE
+                t.released_at = self.tick
+                changed = True
+        return changed
+
+    def mission_done(self) -> bool:
+        return all(t.status is TaskStatus.DONE for t in self.tasks.values())
+
+    def advance_tasks(self, tol: float = 1e-6) -> bool:
+        """Run the timer of every task whose formation is complete; True if one finished."""
+        finished = False
+        for t in self.active_tasks():
+            members = np.flatnonzero((self.assigned == t.spec.id) & self.alive)
+            if len(members) < t.spec.min_robots:
+                continue
+            at_goal = np.linalg.norm(self.position[members] - self.goal[members], axis=1)
+            if not np.all(at_goal < tol):
+                continue
+            if t.first_formed_at is None:
+                t.first_formed_at = self.tick
+            t.formed_ticks += 1
+            if t.formed_ticks >= t.spec.duration:
+                t.status = TaskStatus.DONE
+                t.completed_at = self.tick
+                self.assigned[members] = 0
+                self.goal[members] = np.nan
+                finished = True
+        return finished
+
+    # ------------------------------------------------------------------ energy
+
+    def _spend(self, k: int, amount: float, book: np.ndarray) -> float:
+        paid = min(amount, self.battery[k])
+        self.battery[k] -= paid
+        book[k] += paid
+        if self.battery[k] <= 0.0 and self.alive[k]:
+            self.battery[k] = 0.0
+            self.kill(k)
+        return paid
+
+    def charge_comm(self, idx: np.ndarray, rounds: np.ndarray) -> None:
+        """Charge communication rounds to robots ``idx`` (0.01 % a round by default)."""
+        cost = self.costs.comm_round
+        for k, r in zip(idx.tolist(), rounds.tolist(), strict=True):
+            if r <= 0 or not self.alive[k]:
+                continue
+            self.ledger.comm_rounds[k] += r
+            self._spend(k, cost * r, self.ledger.comm)
+
+    def kill(self, k: int) -> None:
+        self.alive[k] = False
+        self.died_at[k] = self.tick
+
+    def apply_failures(self) -> bool:
+        hit = [k for (t, k) in self._failures if t == self.tick and self.alive[k]]
+        for k in hit:
+            self.kill(k)
+        return bool(hit)
+
+    # ------------------------------------------------------------------ execution
+
+    def execute(self, commands: np.ndarray) -> np.ndarray:
+        """Apply every robot's commanded step after the safety guard; charge move/idle.
+
+        The guard is the safety need acting below every plan: a step that would bring two
+        discs into contact is replaced by a stop. Returns the executed steps.
+        """
+        steps = np.where(self.alive[:, None], commands, 0.0)
+        lengths = np.linalg.norm(steps, axis=1)
+        too_long = lengths > self.step_length + 1e-9
+        if np.any(too_long):
+            steps[too_long] *= (self.step_length[too_long] / lengths[too_long])[:, None]
+        steps, held = geometry.resolve_safety(self.position, steps, self.radius)
+        self.safety_holds += int(np.count_nonzero(held))
+        self.position += steps
+        dist = np.linalg.norm(steps, axis=1)
+        self.ledger.distance += dist
+        moving = dist > 0
+        for k in np.flatnonzero(self.alive).tolist():
+            if moving[k]:
+                self._spend(k, self.costs.move * dist[k] / self.step_length[k], self.ledger.move)
+            else:
+                self._spend(k, self.costs.idle, self.ledger.idle)
+        self.last_step = steps
+        return steps
