@@ -158,6 +158,7 @@ class PriorityRouting:
         )
         # What holds still for sure this tick: the obstacles and the agents at their goal.
         arrived = np.hypot(*(goal - pos).T) < _AT_GOAL
+        discs.yielding[offset:] = ~arrived
         static_xy = np.concatenate((obstacles[:, :2], pos[arrived]))
         static_r = np.concatenate((obstacles[:, 2], rad[arrived]))
         claims: list[tuple[np.ndarray, np.ndarray, float]] = []
@@ -170,12 +171,13 @@ class PriorityRouting:
                 continue
             target = self._target(pos[k], goal[k], rad[k], static_xy, static_r)
             candidates = self._candidates(pos[k], target, goal[k], reach[k])
-            chosen, straight_free = self._choose(
+            discs.yielding[offset + k] = False
+            chosen, claim = self._choose(
                 offset + k, pos[k], rad[k], reach[k], target, candidates, discs, claims
             )
-            if not straight_free and self.make_way:
+            if claim is not None:
                 # Right of way: whoever is behind keeps out of this step, or leaves it.
-                claims.append((pos[k], candidates[0], float(rad[k])))
+                claims.append((pos[k], claim, float(rad[k])))
             if chosen is None:
                 waits += 1
                 steps.append((0.0, 0.0))
@@ -245,36 +247,36 @@ class PriorityRouting:
         candidates: np.ndarray,
         discs: _Discs,
         claims: list[tuple[np.ndarray, np.ndarray, float]],
-    ) -> tuple[np.ndarray | None, bool]:
-        """The motion this agent takes (``None`` to wait) and whether its straight step was free.
+    ) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """The motion this agent takes (``None`` to wait) and the step it claims, if any.
 
-        In order: a free candidate that keeps out of every claim of a waiting agent ahead;
-        if the agent stands in such a claim, a free escape that leaves it; if it stands in a
-        claim and cannot leave, any free candidate; otherwise it waits rather than step into
-        a claim. Without claims this is simply the first free candidate.
+        It takes the first free candidate that keeps out of every claim of the agents ahead.
+        If it stands in such a claim it may also take an escape (any heading) that leaves it;
+        failing that it takes any free candidate, since waiting would not clear the claim.
+        Otherwise it waits rather than step into a claim. Its claim is its best option that
+        only agents behind it, which can still make way, keep from being free: they will keep
+        out of it, or leave it, which is priority inheritance down the queue.
         """
-        blocking = False
-        if claims and self.make_way:
-            blocking = bool(self._in_claims(position[None, :], radius, claims)[0])
-            escapes = _escapes(position, target, step) if blocking else np.empty((0, 2))
-            options = np.concatenate((candidates, escapes))
-        else:
-            options = candidates
         if len(candidates) == 0:
-            return None, True
+            return None, None
+        if not self.make_way:
+            hits = np.flatnonzero(discs.free(row, position, radius, candidates, self.clearance))
+            return (candidates[hits[0]] if len(hits) else None), None
+        blocking = bool(claims) and bool(self._in_claims(position[None, :], radius, claims)[0])
+        escapes = _escapes(position, target, step) if blocking else np.empty((0, 2))
+        options = np.concatenate((candidates, escapes))
         free = discs.free(row, position, radius, options, self.clearance)
-        straight_free = bool(free[0])
-        if not claims or not self.make_way:
-            hits = np.flatnonzero(free)
-            return (options[hits[0]] if len(hits) else None), straight_free
-        clear = free & ~self._in_claims(position + options, radius, claims)
-        hits = np.flatnonzero(clear)
+        free_ahead = discs.free(row, position, radius, options, self.clearance, ahead_only=True)
+        outside = ~self._in_claims(position + options, radius, claims) if claims else free
+        best = np.flatnonzero(free_ahead & outside)
+        claim = options[best[0]] if len(best) and not free[best[0]] else None
+        hits = np.flatnonzero(free & outside)
         if len(hits):
-            return options[hits[0]], straight_free
+            return options[hits[0]], claim
         if blocking:
             hits = np.flatnonzero(free[: len(candidates)])
-            return (candidates[hits[0]] if len(hits) else None), straight_free
-        return None, straight_free
+            return (candidates[hits[0]] if len(hits) else None), claim
+        return None, claim
 
     def _in_claims(
         self,
@@ -300,6 +302,8 @@ class _Discs:
 
     def __init__(self, *, pos: np.ndarray, step: np.ndarray, rad: np.ndarray) -> None:
         self.pos, self.step, self.rad = pos, step, rad
+        self.yielding = np.zeros(len(pos), dtype=bool)
+        """Rows of the agents behind, not at their goal: they may still make way."""
 
     def free(
         self,
@@ -308,8 +312,13 @@ class _Discs:
         radius: float,
         options: np.ndarray,
         clearance: float,
+        *,
+        ahead_only: bool = False,
     ) -> np.ndarray:
-        """For each motion in ``options`` of the disc in ``row``: does it keep clear?"""
+        """For each motion in ``options`` of the disc in ``row``: does it keep clear?
+
+        ``ahead_only`` ignores the agents that may still make way.
+        """
         reach = float(np.hypot(*options.T).max())
         gap = self.pos - position
         moves = np.sqrt(np.einsum("ij,ij->i", self.step, self.step))
@@ -318,6 +327,8 @@ class _Discs:
             <= (self.rad + radius + reach + moves + clearance) * (1.0 + 1e-9) + 1e-9
         )
         near[row] = False
+        if ahead_only:
+            near &= ~self.yielding
         if not near.any():
             return np.ones(len(options), dtype=bool)
         other_pos, other_step = self.pos[near], self.step[near]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import sys
 from collections.abc import Sequence
@@ -12,13 +13,18 @@ from typing import Any
 from .errors import SassError
 
 
+# Each of these modules adds its sub-commands with ``register(subparsers)``.
+_SUBCOMMANDS = ("sass_bt.trees.cli", "sass_bt.planners_cli", "sass_bt.experiments.cli")
+
+
 def _planner_overrides(values: Sequence[str] | None) -> dict[str, str]:
     out: dict[str, str] = {}
     for item in values or ():
         kind, sep, name = item.partition("=")
         if not sep or not kind or not name:
-            raise SassError(f"--planner '{item}' is not KIND=NAME",
-                            fix="write e.g. --planner formation=cata-u")
+            raise SassError(
+                f"--planner '{item}' is not KIND=NAME", fix="write e.g. --planner formation=cata-u"
+            )
         out[kind.strip()] = name.strip()
     return out
 
@@ -30,29 +36,55 @@ def format_summary(s: dict[str, Any]) -> str:
     rows = [
         ("scenario", f"{s['scenario']}  law {s['law']}  seed {s['seed']}"),
         ("planners", ", ".join(f"{k}={v}" for k, v in s["planners"].items())),
-        ("status", f"{s['status']} after {s['ticks']} ticks, "
-                   f"{s['tasks_completed']}/{s['tasks_total']} tasks completed"),
-        ("conflicts", f"selection {c['selection']}, formation {c['formation']} "
-                      f"(+{c['formation_contested']} contested vertices), routing "
-                      f"{c['routing']} (+{c['routing_pairs']} potential collisions); "
-                      f"total {c['total']}"),
-        ("routing waits", f"{s['routing_waits']} robot-ticks held by routing, "
-                          f"{s['safety_holds']} safety stops"),
-        ("communication", f"{comm['exchanges']} exchanges, {comm['rounds']} rounds, "
-                          f"{comm['messages']} messages ({comm['lost']} lost, "
-                          f"{comm['retried']} retried)"),
-        ("energy (%)", f"moving {e['moving']:.2f}, idle {e['idle']:.2f}, communication "
-                       f"{e['communication']:.2f}; total {e['total']:.2f}"),
-        ("consumed/robot", f"max {s['consumed']['max']:.2f}, min {s['consumed']['min']:.2f},"
-                           f" mean {s['consumed']['mean']:.2f}"),
-        ("distance (px)", f"total {s['distance']['total']:.1f}; per robot max "
-                          f"{max(dist):.1f}, min {min(dist):.1f}, mean "
-                          f"{sum(dist) / len(dist):.1f}"),
-        ("formation", f"{s['formation_distance']['planned']:.1f} px planned vs "
-                      f"{s['formation_distance']['optimal']:.1f} optimal (ratio "
-                      f"{s['formation_distance']['ratio']:.3f})"),
-        ("battery end (%)", f"max {s['battery']['max']:.2f}, min {s['battery']['min']:.2f}, "
-                            f"mean {s['battery']['mean']:.2f}"),
+        (
+            "status",
+            f"{s['status']} after {s['ticks']} ticks, "
+            f"{s['tasks_completed']}/{s['tasks_total']} tasks completed",
+        ),
+        (
+            "conflicts",
+            f"selection {c['selection']}, formation {c['formation']} "
+            f"(+{c['formation_contested']} contested vertices), routing "
+            f"{c['routing']} (+{c['routing_pairs']} potential collisions); "
+            f"total {c['total']}",
+        ),
+        (
+            "routing waits",
+            f"{s['routing_waits']} robot-ticks held by routing, {s['safety_holds']} safety stops",
+        ),
+        (
+            "communication",
+            f"{comm['exchanges']} exchanges, {comm['rounds']} rounds, "
+            f"{comm['messages']} messages ({comm['lost']} lost, "
+            f"{comm['retried']} retried)",
+        ),
+        (
+            "energy (%)",
+            f"moving {e['moving']:.2f}, idle {e['idle']:.2f}, communication "
+            f"{e['communication']:.2f}; total {e['total']:.2f}",
+        ),
+        (
+            "consumed/robot",
+            f"max {s['consumed']['max']:.2f}, min {s['consumed']['min']:.2f},"
+            f" mean {s['consumed']['mean']:.2f}",
+        ),
+        (
+            "distance (px)",
+            f"total {s['distance']['total']:.1f}; per robot max "
+            f"{max(dist):.1f}, min {min(dist):.1f}, mean "
+            f"{sum(dist) / len(dist):.1f}",
+        ),
+        (
+            "formation",
+            f"{s['formation_distance']['planned']:.1f} px planned vs "
+            f"{s['formation_distance']['optimal']:.1f} optimal (ratio "
+            f"{s['formation_distance']['ratio']:.3f})",
+        ),
+        (
+            "battery end (%)",
+            f"max {s['battery']['max']:.2f}, min {s['battery']['min']:.2f}, "
+            f"mean {s['battery']['mean']:.2f}",
+        ),
     ]
     width = max(len(k) for k, _ in rows)
     return "\n".join(f"{k.ljust(width)}  {v}" for k, v in rows)
@@ -63,39 +95,54 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .scenario import load_scenario
     from .simulation import Simulation
 
-    scenario = load_scenario(args.scenario, law=args.law, seed=args.seed,
-                             planners=_planner_overrides(args.planner))
+    scenario = load_scenario(
+        args.scenario, law=args.law, seed=args.seed, planners=_planner_overrides(args.planner)
+    )
     sim = Simulation(scenario, tree=args.tree)
     result = sim.run(progress=not args.quiet)
     print(format_summary(result.summary))
     if args.out:
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "results.json").write_text(json.dumps(result.summary, indent=1) + "\n",
-                                          encoding="utf-8")
+        (out / "results.json").write_text(
+            json.dumps(result.summary, indent=1) + "\n", encoding="utf-8"
+        )
         if not args.no_trace:
             result.trace.write_csv(out / "trace.csv")
         plot_trajectories(result, out / "trajectories.png")
-        print(f"wrote {out / 'results.json'}, {out / 'trace.csv'}, "
-              f"{out / 'trajectories.png'}")
+        print(f"wrote {out / 'results.json'}, {out / 'trace.csv'}, {out / 'trajectories.png'}")
     return 0 if result.status == "completed" else 3
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="sass", description="Self-Adaptive Swarm System on "
-                                "py_trees: run scenarios, planners and trees.")
+    p = argparse.ArgumentParser(
+        prog="sass",
+        description="Self-Adaptive Swarm System on py_trees: run scenarios, planners and trees.",
+    )
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run one scenario")
     run.add_argument("scenario", help="scenario YAML file")
     run.add_argument("--law", help="priority law: Low_E, High_E, T+Low_E, T+High_E")
     run.add_argument("--seed", type=int, help="override the scenario's seed")
-    run.add_argument("--planner", action="append", metavar="KIND=NAME",
-                     help="swap a planner, e.g. formation=cata-u (repeatable)")
+    run.add_argument(
+        "--planner",
+        action="append",
+        metavar="KIND=NAME",
+        help="swap a planner, e.g. formation=cata-u (repeatable)",
+    )
     run.add_argument("--tree", help="tree YAML file (default: the scenario's)")
     run.add_argument("--out", help="directory for results.json, trace.csv, trajectories.png")
     run.add_argument("--no-trace", action="store_true", help="do not write trace.csv")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=cmd_run)
+    for module in _SUBCOMMANDS:
+        try:
+            mod = importlib.import_module(module)
+        except ModuleNotFoundError as exc:
+            if exc.name != module:
+                raise
+            continue
+        mod.register(sub)
     return p
 
 

@@ -47,8 +47,9 @@ class Medium:
         self._posts: dict[str, dict[int, tuple[Any, float | None]]] = defaultdict(dict)
         self._inbox: dict[tuple[int, str], Delivery] = {}
 
-    def post(self, k: int, topic: str, datum: Any, *, reach: float | None = None,
-             hops: int | None = None) -> None:
+    def post(
+        self, k: int, topic: str, datum: Any, *, reach: float | None = None, hops: int | None = None
+    ) -> None:
         """Robot ``k`` offers ``datum`` on ``topic``; ``reach`` caps the link length."""
         self._posts[topic][k] = (datum, reach if hops is None else -float(hops))
 
@@ -72,9 +73,13 @@ class Medium:
             reach = tag if tag is not None and tag > 0 else None
             ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
             adj = unit_disk_graph(w.position[idx], ranges)
-            res = dcm(adj, loss=self.settings.loss, rng=self.rng,
-                      max_rounds=hops or self.settings.max_rounds,
-                      patience=self.settings.patience)
+            res = dcm(
+                adj,
+                loss=self.settings.loss,
+                rng=self.rng,
+                max_rounds=hops or self.settings.max_rounds,
+                patience=self.settings.patience,
+            )
             w.charge_comm(idx, res.rounds)
             st = self.stats
             st.exchanges += 1
@@ -92,8 +97,7 @@ class Medium:
                 cols = np.flatnonzero(knowledge[row]).tolist()
                 items = [(ids[row], data[row])]
                 items.extend((ids[c], data[c]) for c in cols if c != row)
-                self._inbox[(k, topic)] = Delivery(tuple(items), bool(res.complete[row]),
-                                                   len(idx))
+                self._inbox[(k, topic)] = Delivery(tuple(items), bool(res.complete[row]), len(idx))
                 delivered.add(k)
         self._posts.clear()
         return delivered

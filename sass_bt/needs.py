@@ -27,11 +27,16 @@ class NeedsPriority(FastPortsMixin, py_trees.composites.Composite):
         f"{level}_met": Port(bool, default_value=True, description=f"{level} need met")
         for level in LEVELS[:-1]
     }
-    OUTPUT_PORTS = {"active_need": Port(str, default_value="upgrade",
-                                        description="the level being served")}
+    OUTPUT_PORTS = {
+        "active_need": Port(str, default_value="upgrade", description="the level being served")
+    }
 
-    def __init__(self, name: str, children: list[py_trees.behaviour.Behaviour] | None = None,
-                 **kwargs: typing.Any) -> None:
+    def __init__(
+        self,
+        name: str,
+        children: list[py_trees.behaviour.Behaviour] | None = None,
+        **kwargs: typing.Any,
+    ) -> None:
         super().__init__(name=name, children=children, **kwargs)
         self._last_active = ""
 
@@ -56,8 +61,7 @@ class NeedsPriority(FastPortsMixin, py_trees.composites.Composite):
         for other in self.children:
             if other is not child and other.status == common.Status.RUNNING:
                 other.stop(common.Status.INVALID)
-        for node in child.tick():
-            yield node
+        yield from child.tick()
         self.current_child = child
         if child.status == common.Status.RUNNING:
             self.status = common.Status.RUNNING

@@ -21,9 +21,7 @@ def _battery(resolution: float) -> Callable[[float], float]:
     return lambda b: float(int(b // resolution)) * resolution
 
 
-def law_keys(
-    law: str, *, task_rank: Mapping[int, int], battery_resolution: float
-) -> list[SortKey]:
+def law_keys(law: str, *, task_rank: Mapping[int, int], battery_resolution: float) -> list[SortKey]:
     """The needs-order keys of ``law``: basic need (energy), teaming need (task priority)."""
     gauge = _battery(battery_resolution)
     last = len(task_rank) + 1

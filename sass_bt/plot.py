@@ -26,8 +26,9 @@ def plot_trajectories(result: RunResult, path: str | Path) -> Path:
     final_tasks = result.trace.tasks[-1] if result.trace.tasks else np.zeros(sc.n_robots)
     for t in sc.tasks:
         ax.add_patch(Circle(t.center, t.radius, fill=False, ls="--", lw=1.0, color="0.4"))
-        ax.annotate(f"T{t.id}", t.center, ha="center", va="center", fontsize=11,
-                    color="0.2", weight="bold")
+        ax.annotate(
+            f"T{t.id}", t.center, ha="center", va="center", fontsize=11, color="0.2", weight="bold"
+        )
     for k in range(sc.n_robots):
         color = cmap(k % 20)
         if len(pos):
@@ -43,8 +44,11 @@ def plot_trajectories(result: RunResult, path: str | Path) -> Path:
     ax.set_xlabel("x (px)")
     ax.set_ylabel("y (px, downwards)")
     s = result.summary
-    ax.set_title(f"{sc.name} — {sc.law} — seed {sc.seed}: {s['status']} in {s['ticks']} "
-                 f"ticks, {s['tasks_completed']}/{s['tasks_total']} tasks", fontsize=10)
+    ax.set_title(
+        f"{sc.name} — {sc.law} — seed {sc.seed}: {s['status']} in {s['ticks']} "
+        f"ticks, {s['tasks_completed']}/{s['tasks_total']} tasks",
+        fontsize=10,
+    )
     del final_tasks
     fig.tight_layout()
     path = Path(path)

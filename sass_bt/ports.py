@@ -28,12 +28,14 @@ class FastPortsMixin(PortsMixin):
 
     _port_keys: dict[str, str]
 
-    def setup_ports(self, port_remappings: dict | None = None, subtree_namespace: str = "/",
-                    logger: Any = None) -> None:
+    def setup_ports(
+        self, port_remappings: dict | None = None, subtree_namespace: str = "/", logger: Any = None
+    ) -> None:
         self._check = _check_writes()
         self._port_keys = {}
-        super().setup_ports(port_remappings=port_remappings,
-                            subtree_namespace=subtree_namespace, logger=logger)
+        super().setup_ports(
+            port_remappings=port_remappings, subtree_namespace=subtree_namespace, logger=logger
+        )
         self._port_keys = {
             port: self._get_blackboard_key(port)
             for port in (*self.input_ports(), *self.output_ports())
@@ -55,8 +57,10 @@ class FastPortsMixin(PortsMixin):
         if info.has_default:
             value = info.default_value
             return value if isinstance(value, _IMMUTABLE) else type(value)(value)
-        raise NoDataAvailable(f"{self.name}: input port '{port_name}' (mapped to "
-                              f"'{self._port_keys[port_name]}') has no data available.")
+        raise NoDataAvailable(
+            f"{self.name}: input port '{port_name}' (mapped to "
+            f"'{self._port_keys[port_name]}') has no data available."
+        )
 
     def _set_output(self, port_name: str, value: Any) -> None:
         if port_name not in self._port_keys:  # seeding defaults inside setup_ports
@@ -65,6 +69,7 @@ class FastPortsMixin(PortsMixin):
         if self._check:
             want = self.output_ports()[port_name].data_type
             if not is_instance_of_type(value, want):
-                raise TypeError(f"{self.name}: value {value!r} of port '{port_name}' is not "
-                                f"of type {want}")
+                raise TypeError(
+                    f"{self.name}: value {value!r} of port '{port_name}' is not of type {want}"
+                )
         _STORAGE[self._port_keys[port_name]] = value

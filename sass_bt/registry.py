@@ -33,7 +33,9 @@ def _entry_points(kind: str) -> dict[str, PlannerSpec]:
             raise PlannerError(
                 f"planner id '{ep.name}' ({kind}) is registered twice: by "
                 f"{found[ep.name].distribution} ({found[ep.name].target}) and by {dist} "
-                f"({ep.value})", fix="uninstall one of them or rename its entry point")
+                f"({ep.value})",
+                fix="uninstall one of them or rename its entry point",
+            )
         found[ep.name] = PlannerSpec(ep.name, kind, ep.value, dist)
     return found
 
@@ -45,24 +47,24 @@ def available(kind: str) -> dict[str, PlannerSpec]:
     return _entry_points(kind)
 
 
-def resolve(kind: str, name: str) -> type:
+def resolve(kind: str, name: str) -> Any:
     """The planner class named ``name`` (an entry-point id or ``module:Class``)."""
     if ":" in name:
         module, _, attr = name.partition(":")
         try:
             cls = getattr(importlib.import_module(module), attr)
         except (ImportError, AttributeError) as exc:
-            raise PlannerError(f"cannot import planner '{name}': {exc}",
-                               fix="check the module path and class name") from None
+            raise PlannerError(
+                f"cannot import planner '{name}': {exc}", fix="check the module path and class name"
+            ) from None
     else:
         specs = available(kind)
         if name not in specs:
-            raise PlannerError(f"unknown {kind} planner '{name}'",
-                               fix=did_you_mean(name, specs))
+            raise PlannerError(f"unknown {kind} planner '{name}'", fix=did_you_mean(name, specs))
         cls = resolve(kind, specs[name].target)
     if not hasattr(cls, "plan") or not hasattr(cls, "PARAMETERS"):
         raise PlannerError(f"'{name}' is not a {kind} planner (it needs PARAMETERS and plan())")
-    return cls  # type: ignore[no-any-return]
+    return cls
 
 
 def create(kind: str, name: str, params: dict[str, Any] | None = None) -> Any:
@@ -72,8 +74,10 @@ def create(kind: str, name: str, params: dict[str, Any] | None = None) -> Any:
     declared: dict[str, Parameter] = {p.name: p for p in cls.PARAMETERS}
     for key, value in params.items():
         if key not in declared:
-            raise PlannerError(f"{kind} planner '{name}' has no parameter '{key}'",
-                               fix=did_you_mean(key, declared) if declared else "it takes none")
+            raise PlannerError(
+                f"{kind} planner '{name}' has no parameter '{key}'",
+                fix=did_you_mean(key, declared) if declared else "it takes none",
+            )
         want = declared[key].type
         ok = isinstance(value, want) and not (want in (int, float) and isinstance(value, bool))
         if want is float and isinstance(value, int) and not isinstance(value, bool):
@@ -82,7 +86,9 @@ def create(kind: str, name: str, params: dict[str, Any] | None = None) -> Any:
         if not ok:
             raise PlannerError(
                 f"{kind} planner '{name}': parameter '{key}' must be {want.__name__}, got "
-                f"{value!r}", fix=f"{key}: {declared[key].description}")
+                f"{value!r}",
+                fix=f"{key}: {declared[key].description}",
+            )
     try:
         return cls(**params)
     except (TypeError, ValueError) as exc:

@@ -85,13 +85,17 @@ class RobotInterface:
 
     def priority_keys(self) -> list[SortKey]:
         sc = self._sim.scenario
-        return law_keys(sc.law, task_rank=self._sim.task_rank,
-                        battery_resolution=sc.negotiation.battery_resolution)
+        return law_keys(
+            sc.law,
+            task_rank=self._sim.task_rank,
+            battery_resolution=sc.negotiation.battery_resolution,
+        )
 
     # -------------------------------------------------------------- radio
 
-    def post(self, topic: str, datum: Any, *, reach: float | None = None,
-             hops: int | None = None) -> None:
+    def post(
+        self, topic: str, datum: Any, *, reach: float | None = None, hops: int | None = None
+    ) -> None:
         self._sim.medium.post(self.index, topic, datum, reach=reach, hops=hops)
 
     def take(self, topic: str) -> Delivery | None:

@@ -94,8 +94,22 @@ DEFAULT_PLANNERS = {
 }
 
 _TOP_KEYS = {
-    "name", "description", "seed", "tick_limit", "law", "task_order", "tree", "planners",
-    "planner_params", "world", "robots", "tasks", "energy", "comm", "negotiation", "failures",
+    "name",
+    "description",
+    "seed",
+    "tick_limit",
+    "law",
+    "task_order",
+    "tree",
+    "planners",
+    "planner_params",
+    "world",
+    "robots",
+    "tasks",
+    "energy",
+    "comm",
+    "negotiation",
+    "failures",
 }
 
 
@@ -116,19 +130,33 @@ class _Reader:
         if value is None:
             return {}
         if not isinstance(value, dict):
-            raise self.fail(where, f"expected a mapping, got {type(value).__name__}",
-                            "write 'key: value' lines under it")
+            raise self.fail(
+                where,
+                f"expected a mapping, got {type(value).__name__}",
+                "write 'key: value' lines under it",
+            )
         for key in value:
             if key not in allowed:
-                raise self.fail((*where, key), f"unknown field '{key}'",
-                                did_you_mean(str(key), allowed))
+                raise self.fail(
+                    (*where, key), f"unknown field '{key}'", did_you_mean(str(key), allowed)
+                )
         return value
 
-    def number(self, value: Any, where: tuple[str | int, ...], *, lo: float | None = None,
-               hi: float | None = None, integer: bool = False, strict_lo: bool = False) -> Any:
+    def number(
+        self,
+        value: Any,
+        where: tuple[str | int, ...],
+        *,
+        lo: float | None = None,
+        hi: float | None = None,
+        integer: bool = False,
+        strict_lo: bool = False,
+    ) -> Any:
         kind = "an integer" if integer else "a number"
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or (
-            integer and not isinstance(value, int)
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or (integer and not isinstance(value, int))
         ):
             raise self.fail(where, f"expected {kind}, got {value!r}", f"write {kind}")
         bad_lo = lo is not None and (value <= lo if strict_lo else value < lo)
@@ -154,8 +182,7 @@ def load_scenario(
 ) -> Scenario:
     """Load and validate a scenario file; command-line overrides replace file values."""
     data, lines = load_yaml(path)
-    return build_scenario(data, lines=lines, path=str(path), law=law, seed=seed,
-                          planners=planners)
+    return build_scenario(data, lines=lines, path=str(path), law=law, seed=seed, planners=planners)
 
 
 def build_scenario(
@@ -172,8 +199,9 @@ def build_scenario(
     if not top:
         raise r.fail((), "the scenario is empty", "see scenarios/static.yaml for a template")
     name = str(top.get("name", Path(path).stem if path else "scenario"))
-    seed_value = seed if seed is not None else r.number(top.get("seed", 0), ("seed",),
-                                                          lo=0, integer=True)
+    seed_value = (
+        seed if seed is not None else r.number(top.get("seed", 0), ("seed",), lo=0, integer=True)
+    )
     tick_limit = r.number(top.get("tick_limit", 5000), ("tick_limit",), lo=1, integer=True)
     law_value = law if law is not None else str(top.get("law", "T+Low_E"))
     if law_value not in LAWS:
@@ -187,15 +215,21 @@ def build_scenario(
     if planners:
         for kind in planners:
             if kind not in DEFAULT_PLANNERS:
-                raise ScenarioError(f"unknown planner kind '{kind}'", file=path,
-                                    fix=did_you_mean(kind, DEFAULT_PLANNERS))
+                raise ScenarioError(
+                    f"unknown planner kind '{kind}'",
+                    file=path,
+                    fix=did_you_mean(kind, DEFAULT_PLANNERS),
+                )
         planner_map.update(planners)
     params = r.mapping(top.get("planner_params"), ("planner_params",), set(DEFAULT_PLANNERS))
     planner_params: dict[str, dict[str, Any]] = {}
     for kind, values in params.items():
         if not isinstance(values, dict):
-            raise r.fail(("planner_params", kind), "expected a mapping of parameters",
-                         "write 'name: value' lines")
+            raise r.fail(
+                ("planner_params", kind),
+                "expected a mapping of parameters",
+                "write 'name: value' lines",
+            )
         planner_params[kind] = dict(values)
 
     world = r.mapping(top.get("world"), ("world",), {"width", "height", "dt"})
@@ -204,10 +238,20 @@ def build_scenario(
     dt = r.number(world.get("dt", 0.1), ("world", "dt"), lo=0, strict_lo=True)
 
     rng = np.random.default_rng(seed_value)
-    robots = r.mapping(top.get("robots"), ("robots",), {
-        "count", "positions", "layout", "battery", "radius", "step", "comm_range",
-        "capabilities",
-    })
+    robots = r.mapping(
+        top.get("robots"),
+        ("robots",),
+        {
+            "count",
+            "positions",
+            "layout",
+            "battery",
+            "radius",
+            "step",
+            "comm_range",
+            "capabilities",
+        },
+    )
     if not robots:
         raise r.fail(("robots",), "no robots", "add a 'robots:' section with count and positions")
     positions = _positions(r, robots, rng, width, height)
@@ -218,45 +262,72 @@ def build_scenario(
     caps = _capabilities(r, robots.get("capabilities"), n)
 
     energy_map = r.mapping(top.get("energy"), ("energy",), {"move", "idle", "comm_round"})
-    energy = EnergyCosts(**{
-        k: r.number(v, ("energy", k), lo=0) for k, v in energy_map.items()
-    })
+    energy = EnergyCosts(**{k: r.number(v, ("energy", k), lo=0) for k, v in energy_map.items()})
     comm_map = r.mapping(top.get("comm"), ("comm",), {"range", "loss", "max_rounds", "patience"})
     comm_range = robots.get("comm_range", comm_map.get("range", 1500.0))
     comm = CommSettings(
-        range=r.number(comm_range, ("robots", "comm_range") if "comm_range" in robots
-                       else ("comm", "range"), lo=0, strict_lo=True),
+        range=r.number(
+            comm_range,
+            ("robots", "comm_range") if "comm_range" in robots else ("comm", "range"),
+            lo=0,
+            strict_lo=True,
+        ),
         loss=r.number(comm_map.get("loss", 0.0), ("comm", "loss"), lo=0, hi=0.99),
-        max_rounds=r.number(comm_map.get("max_rounds", 50), ("comm", "max_rounds"), lo=1,
-                            integer=True),
-        patience=r.number(comm_map.get("patience", 3), ("comm", "patience"), lo=1,
-                          integer=True),
+        max_rounds=r.number(
+            comm_map.get("max_rounds", 50), ("comm", "max_rounds"), lo=1, integer=True
+        ),
+        patience=r.number(comm_map.get("patience", 3), ("comm", "patience"), lo=1, integer=True),
     )
-    neg_map = r.mapping(top.get("negotiation"), ("negotiation",),
-                        {"battery_resolution", "max_attempts", "rounds_per_tick"})
+    neg_map = r.mapping(
+        top.get("negotiation"),
+        ("negotiation",),
+        {"battery_resolution", "max_attempts", "rounds_per_tick"},
+    )
     negotiation = NegotiationSettings(
-        battery_resolution=r.number(neg_map.get("battery_resolution", 1.0),
-                                    ("negotiation", "battery_resolution"), lo=0),
-        max_attempts=r.number(neg_map.get("max_attempts", 6), ("negotiation", "max_attempts"),
-                              lo=1, integer=True),
-        rounds_per_tick=r.number(neg_map.get("rounds_per_tick", 16),
-                                 ("negotiation", "rounds_per_tick"), lo=2, integer=True),
+        battery_resolution=r.number(
+            neg_map.get("battery_resolution", 1.0), ("negotiation", "battery_resolution"), lo=0
+        ),
+        max_attempts=r.number(
+            neg_map.get("max_attempts", 6), ("negotiation", "max_attempts"), lo=1, integer=True
+        ),
+        rounds_per_tick=r.number(
+            neg_map.get("rounds_per_tick", 16),
+            ("negotiation", "rounds_per_tick"),
+            lo=2,
+            integer=True,
+        ),
     )
     tasks = _tasks(r, top.get("tasks"), top.get("task_order"))
     _check_feasible(r, tasks, n, caps)
     failures = _failures(r, top.get("failures"), n)
     return Scenario(
-        name=name, path=path, seed=seed_value, tick_limit=tick_limit, law=law_value,
-        tree=tree, planners=planner_map, planner_params=planner_params,
-        positions=positions, batteries=batteries,
-        radius=np.full(n, radius), step=np.full(n, step), capabilities=caps,
-        tasks=tasks, energy=energy, comm=comm, negotiation=negotiation,
-        width=width, height=height, dt=dt, failures=failures,
+        name=name,
+        path=path,
+        seed=seed_value,
+        tick_limit=tick_limit,
+        law=law_value,
+        tree=tree,
+        planners=planner_map,
+        planner_params=planner_params,
+        positions=positions,
+        batteries=batteries,
+        radius=np.full(n, radius),
+        step=np.full(n, step),
+        capabilities=caps,
+        tasks=tasks,
+        energy=energy,
+        comm=comm,
+        negotiation=negotiation,
+        width=width,
+        height=height,
+        dt=dt,
+        failures=failures,
     )
 
 
-def _positions(r: _Reader, robots: dict, rng: np.random.Generator, width: float,
-               height: float) -> np.ndarray:
+def _positions(
+    r: _Reader, robots: dict, rng: np.random.Generator, width: float, height: float
+) -> np.ndarray:
     count = robots.get("count")
     if count is not None:
         count = r.number(count, ("robots", "count"), lo=1, integer=True)
@@ -264,43 +335,67 @@ def _positions(r: _Reader, robots: dict, rng: np.random.Generator, width: float,
     if "positions" in robots:
         raw = robots["positions"]
         if not isinstance(raw, list) or not raw:
-            raise r.fail(("robots", "positions"), "expected a list of [x, y] points",
-                         "write one [x, y] per robot")
+            raise r.fail(
+                ("robots", "positions"),
+                "expected a list of [x, y] points",
+                "write one [x, y] per robot",
+            )
         pts = np.array([r.point(p, ("robots", "positions", i)) for i, p in enumerate(raw)])
         if count is not None and count != len(pts):
-            raise r.fail(("robots", "count"), f"count is {count} but {len(pts)} positions are "
-                         "given", "make them agree or drop 'count'")
+            raise r.fail(
+                ("robots", "count"),
+                f"count is {count} but {len(pts)} positions are given",
+                "make them agree or drop 'count'",
+            )
     elif "layout" in robots:
         lay = r.mapping(robots["layout"], ("robots", "layout"), {"random"})
         box = r.mapping(lay.get("random"), ("robots", "layout", "random"), {"x", "y", "spacing"})
         if count is None:
-            raise r.fail(("robots", "count"), "a random layout needs a robot count",
-                         "add 'count: N' under robots")
+            raise r.fail(
+                ("robots", "count"),
+                "a random layout needs a robot count",
+                "add 'count: N' under robots",
+            )
         xr = box.get("x", [radius, width - radius])
         yr = box.get("y", [radius, height - radius])
-        lo = np.array([r.point(xr, ("robots", "layout", "random", "x"))[0],
-                       r.point(yr, ("robots", "layout", "random", "y"))[0]])
+        lo = np.array(
+            [
+                r.point(xr, ("robots", "layout", "random", "x"))[0],
+                r.point(yr, ("robots", "layout", "random", "y"))[0],
+            ]
+        )
         hi = np.array([float(xr[1]), float(yr[1])])
         spacing = float(box.get("spacing", 3 * radius))
-        pts = _poisson_layout(rng, count, lo, hi, spacing)
-        if pts is None:
-            raise r.fail(("robots", "layout"), f"cannot place {count} robots {spacing} apart in "
-                         "the layout box", "enlarge the box, lower 'spacing' or the count")
+        placed = _poisson_layout(rng, count, lo, hi, spacing)
+        if placed is None:
+            raise r.fail(
+                ("robots", "layout"),
+                f"cannot place {count} robots {spacing} apart in the layout box",
+                "enlarge the box, lower 'spacing' or the count",
+            )
+        pts = placed
     else:
-        raise r.fail(("robots",), "robots need 'positions' or 'layout'",
-                     "add 'positions: [[x, y], ...]' or 'layout: {random: {}}'")
+        raise r.fail(
+            ("robots",),
+            "robots need 'positions' or 'layout'",
+            "add 'positions: [[x, y], ...]' or 'layout: {random: {}}'",
+        )
     from .geometry import overlaps
 
     bad = overlaps(pts, np.full(len(pts), radius))
     if len(bad):
         i, j = (int(v) for v in bad[0])
-        raise r.fail(("robots", "positions", i), f"robots {i + 1} and {j + 1} overlap at the "
-                     "start", "move them at least two radii apart")
+        raise r.fail(
+            ("robots", "positions", i),
+            f"robots {i + 1} and {j + 1} overlap at the start",
+            "move them at least two radii apart",
+        )
     return pts
 
 
-def _poisson_layout(rng: np.random.Generator, count: int, lo: np.ndarray, hi: np.ndarray,
-                    spacing: float) -> np.ndarray | None:
+def _poisson_layout(
+    rng: np.random.Generator, count: int, lo: np.ndarray, hi: np.ndarray, spacing: float
+) -> np.ndarray | None:
     """Dart-throwing: uniform points at least ``spacing`` apart (seeded, deterministic)."""
     from scipy.spatial import cKDTree
 
@@ -323,8 +418,9 @@ def _batteries(r: _Reader, spec: Any, n: int, rng: np.random.Generator) -> np.nd
         spec = {"distribution": "normal", "mean": 90.0, "std": 10.0}
     if isinstance(spec, list):
         if len(spec) != n:
-            raise r.fail(where, f"{len(spec)} battery values for {n} robots",
-                         "give one value per robot")
+            raise r.fail(
+                where, f"{len(spec)} battery values for {n} robots", "give one value per robot"
+            )
         vals = np.array([r.number(v, (*where, i)) for i, v in enumerate(spec)])
     else:
         m = r.mapping(spec, where, {"distribution", "mean", "std", "value"})
@@ -337,12 +433,18 @@ def _batteries(r: _Reader, spec: Any, n: int, rng: np.random.Generator) -> np.nd
             vals = rng.normal(mean, std, n)
             vals = np.clip(vals, 1.0, 100.0)
         else:
-            raise r.fail((*where, "distribution"), f"unknown distribution '{dist}'",
-                         did_you_mean(str(dist), ["normal", "constant"]))
+            raise r.fail(
+                (*where, "distribution"),
+                f"unknown distribution '{dist}'",
+                did_you_mean(str(dist), ["normal", "constant"]),
+            )
     for i, v in enumerate(vals):
         if not 0 < v <= 100:
-            raise r.fail(where, f"robot {i + 1} battery {v:g} is outside (0, 100]",
-                         "batteries are percentages above 0 and at most 100")
+            raise r.fail(
+                where,
+                f"robot {i + 1} battery {v:g} is outside (0, 100]",
+                "batteries are percentages above 0 and at most 100",
+            )
     return vals.astype(float)
 
 
@@ -351,13 +453,17 @@ def _capabilities(r: _Reader, spec: Any, n: int) -> tuple[frozenset[str], ...]:
     if spec is None:
         return tuple(frozenset() for _ in range(n))
     if not isinstance(spec, list) or len(spec) != n:
-        raise r.fail(where, f"expected a list of {n} capability lists",
-                     "give one list of names per robot, e.g. [[lift], [], ...]")
+        raise r.fail(
+            where,
+            f"expected a list of {n} capability lists",
+            "give one list of names per robot, e.g. [[lift], [], ...]",
+        )
     out = []
     for i, caps in enumerate(spec):
         if not isinstance(caps, list) or not all(isinstance(c, str) for c in caps):
-            raise r.fail((*where, i), f"expected a list of names, got {caps!r}",
-                         "write e.g. [camera, lift]")
+            raise r.fail(
+                (*where, i), f"expected a list of names, got {caps!r}", "write e.g. [camera, lift]"
+            )
         out.append(frozenset(caps))
     return tuple(out)
 
@@ -365,8 +471,16 @@ def _capabilities(r: _Reader, spec: Any, n: int) -> tuple[frozenset[str], ...]:
 def _tasks(r: _Reader, spec: Any, order: Any) -> tuple[TaskSpec, ...]:
     if not isinstance(spec, list) or not spec:
         raise r.fail(("tasks",), "no tasks", "add a 'tasks:' list with at least one task")
-    fields = {"id", "center", "radius", "duration", "min_robots", "priority", "capabilities",
-              "release"}
+    fields = {
+        "id",
+        "center",
+        "radius",
+        "duration",
+        "min_robots",
+        "priority",
+        "capabilities",
+        "release",
+    }
     tasks = []
     ids: set[int] = set()
     for i, t in enumerate(spec):
@@ -383,60 +497,85 @@ def _tasks(r: _Reader, spec: Any, order: Any) -> tuple[TaskSpec, ...]:
         rel_tick = relm.get("tick")
         rel_after = relm.get("after")
         if rel_tick is None and rel_after is None:
-            raise r.fail((*w, "release"), "empty release rule",
-                         "write 'release: {tick: N}' or 'release: {after: TASK_ID}'")
+            raise r.fail(
+                (*w, "release"),
+                "empty release rule",
+                "write 'release: {tick: N}' or 'release: {after: TASK_ID}'",
+            )
         caps = m.get("capabilities", [])
         if not isinstance(caps, list):
             raise r.fail((*w, "capabilities"), "expected a list of names", "write [lift]")
-        tasks.append(TaskSpec(
-            id=tid,
-            center=r.point(m["center"], (*w, "center")),
-            radius=r.number(m.get("radius", 100.0), (*w, "radius"), lo=0, strict_lo=True),
-            duration=r.number(m.get("duration", 100), (*w, "duration"), lo=0, integer=True),
-            min_robots=r.number(m.get("min_robots", 1), (*w, "min_robots"), lo=1, integer=True),
-            priority=r.number(m.get("priority", tid), (*w, "priority"), lo=0, integer=True),
-            capabilities=frozenset(str(c) for c in caps),
-            release_tick=None if rel_tick is None else r.number(
-                rel_tick, (*w, "release", "tick"), lo=0, integer=True),
-            release_after=None if rel_after is None else r.number(
-                rel_after, (*w, "release", "after"), lo=1, integer=True),
-        ))
+        tasks.append(
+            TaskSpec(
+                id=tid,
+                center=r.point(m["center"], (*w, "center")),
+                radius=r.number(m.get("radius", 100.0), (*w, "radius"), lo=0, strict_lo=True),
+                duration=r.number(m.get("duration", 100), (*w, "duration"), lo=0, integer=True),
+                min_robots=r.number(m.get("min_robots", 1), (*w, "min_robots"), lo=1, integer=True),
+                priority=r.number(m.get("priority", tid), (*w, "priority"), lo=0, integer=True),
+                capabilities=frozenset(str(c) for c in caps),
+                release_tick=None
+                if rel_tick is None
+                else r.number(rel_tick, (*w, "release", "tick"), lo=0, integer=True),
+                release_after=None
+                if rel_after is None
+                else r.number(rel_after, (*w, "release", "after"), lo=1, integer=True),
+            )
+        )
     for i, t in enumerate(tasks):
         if t.release_after is not None and t.release_after not in ids:
-            raise r.fail(("tasks", i, "release", "after"),
-                         f"task {t.id} waits for unknown task {t.release_after}",
-                         f"known task ids: {sorted(ids)}")
+            raise r.fail(
+                ("tasks", i, "release", "after"),
+                f"task {t.id} waits for unknown task {t.release_after}",
+                f"known task ids: {sorted(ids)}",
+            )
         if t.release_after == t.id:
-            raise r.fail(("tasks", i, "release", "after"), "a task cannot wait for itself",
-                         "name another task")
+            raise r.fail(
+                ("tasks", i, "release", "after"),
+                "a task cannot wait for itself",
+                "name another task",
+            )
     if order is not None:
         text = str(order)
         digits = [int(c) for c in text if c.isdigit()]
         if sorted(digits) != sorted(ids):
-            raise r.fail(("task_order",), f"task order '{text}' is not a permutation of the "
-                         f"task ids {sorted(ids)}", "list every task id once, e.g. '231'")
+            raise r.fail(
+                ("task_order",),
+                f"task order '{text}' is not a permutation of the task ids {sorted(ids)}",
+                "list every task id once, e.g. '231'",
+            )
         rank = {tid: k + 1 for k, tid in enumerate(digits)}
         tasks = [dataclasses.replace(t, priority=rank[t.id]) for t in tasks]
     return tuple(tasks)
 
 
-def _check_feasible(r: _Reader, tasks: tuple[TaskSpec, ...], n: int,
-                    caps: tuple[frozenset[str], ...]) -> None:
+def _check_feasible(
+    r: _Reader, tasks: tuple[TaskSpec, ...], n: int, caps: tuple[frozenset[str], ...]
+) -> None:
     need = sum(t.min_robots for t in tasks if t.release_after is None)
     if need > n:
-        raise r.fail(("tasks",), f"the tasks released together need {need} robots but the "
-                     f"scenario has {n}", "add robots or lower the tasks' min_robots")
+        raise r.fail(
+            ("tasks",),
+            f"the tasks released together need {need} robots but the scenario has {n}",
+            "add robots or lower the tasks' min_robots",
+        )
     for i, t in enumerate(tasks):
         if t.min_robots > n:
-            raise r.fail(("tasks", i, "min_robots"), f"task {t.id} needs {t.min_robots} robots "
-                         f"but the scenario has {n}", "add robots or lower min_robots")
+            raise r.fail(
+                ("tasks", i, "min_robots"),
+                f"task {t.id} needs {t.min_robots} robots but the scenario has {n}",
+                "add robots or lower min_robots",
+            )
         capable = sum(1 for c in caps if t.capabilities <= c)
         if capable < t.min_robots:
             missing = sorted(t.capabilities - frozenset().union(*caps)) or sorted(t.capabilities)
-            raise r.fail(("tasks", i, "capabilities"), f"task {t.id} needs {t.min_robots} "
-                         f"robots with {sorted(t.capabilities)} but only {capable} have them "
-                         f"(missing: {', '.join(missing)})",
-                         "give robots the capability or drop it from the task")
+            raise r.fail(
+                ("tasks", i, "capabilities"),
+                f"task {t.id} needs {t.min_robots} "
+                f"robots with {sorted(t.capabilities)} but only {capable} have them "
+                f"(missing: {', '.join(missing)})",
+                "give robots the capability or drop it from the task",
+            )
 
 
 def _failures(r: _Reader, spec: Any, n: int) -> tuple[Failure, ...]:
@@ -447,10 +586,12 @@ def _failures(r: _Reader, spec: Any, n: int) -> tuple[Failure, ...]:
     out = []
     for i, f in enumerate(spec):
         m = r.mapping(f, ("failures", i), {"robot", "tick"})
-        out.append(Failure(
-            robot=r.number(m.get("robot"), ("failures", i, "robot"), lo=1, hi=n, integer=True),
-            tick=r.number(m.get("tick"), ("failures", i, "tick"), lo=0, integer=True),
-        ))
+        out.append(
+            Failure(
+                robot=r.number(m.get("robot"), ("failures", i, "robot"), lo=1, hi=n, integer=True),
+                tick=r.number(m.get("tick"), ("failures", i, "tick"), lo=0, integer=True),
+            )
+        )
     return tuple(out)
 
 

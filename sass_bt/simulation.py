@@ -30,8 +30,21 @@ from .trees import build_tree, load_tree_file
 from .world import TaskStatus, World
 
 _SIM_IDS = itertools.count(1)
-STAGES = ("idle", "selection", "formation", "routing", "task", "safety", "basic",
-          "capability", "hold", "dead", "communicate", "selection-queue", "formation-queue")
+STAGES = (
+    "idle",
+    "selection",
+    "formation",
+    "routing",
+    "task",
+    "safety",
+    "basic",
+    "capability",
+    "hold",
+    "dead",
+    "communicate",
+    "selection-queue",
+    "formation-queue",
+)
 
 
 @dataclasses.dataclass
@@ -87,9 +100,14 @@ class Simulation:
         active = self.world.active_tasks()
         self.task_rank = task_ranks({t.spec.id: t.spec.priority for t in active})
         infos = [
-            TaskInfo(id=t.spec.id, center=t.spec.center, radius=t.spec.radius,
-                     min_robots=t.spec.min_robots, priority=t.spec.priority,
-                     capabilities=t.spec.capabilities)
+            TaskInfo(
+                id=t.spec.id,
+                center=t.spec.center,
+                radius=t.spec.radius,
+                min_robots=t.spec.min_robots,
+                priority=t.spec.priority,
+                capabilities=t.spec.capabilities,
+            )
             for t in active
         ]
         self._task_infos = tuple(sorted(infos, key=lambda t: self.task_rank[t.id]))
@@ -127,8 +145,10 @@ class Simulation:
         d = np.hypot(*(w.position - w.position[k]).T)
         mask = (d <= reach) & ~self._routing & w.alive
         mask[k] = False
-        return tuple((float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j]))
-                     for j in np.flatnonzero(mask).tolist())
+        return tuple(
+            (float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j]))
+            for j in np.flatnonzero(mask).tolist()
+        )
 
     def _update_clearance(self) -> None:
         w = self.world
@@ -189,8 +209,7 @@ class Simulation:
         if int(np.count_nonzero(w.alive)) != self._alive_seen:
             self.bump_epoch("robot lost")
             self._alive_seen = int(np.count_nonzero(w.alive))
-        self.trace.record(w, [self.robots[k].stage if w.alive[k] else "dead"
-                              for k in range(w.n)])
+        self.trace.record(w, [self.robots[k].stage if w.alive[k] else "dead" for k in range(w.n)])
         w.tick += 1
 
     def _awake(self, k: int) -> bool:
@@ -199,8 +218,11 @@ class Simulation:
         if not io.asleep:
             return True
         w = self.world
-        if (io.slept_epoch != self.epoch or w.battery[k] <= io.critical_battery
-                or self._gap[k] < 0.0):
+        if (
+            io.slept_epoch != self.epoch
+            or w.battery[k] <= io.critical_battery
+            or self._gap[k] < 0.0
+        ):
             io.asleep = False
             return True
         return False
@@ -263,8 +285,9 @@ class Simulation:
                     py_trees.blackboard.Blackboard.clients.pop(client.id(), None)
 
 
-def run_scenario(scenario: Scenario, *, tree: str | Path | None = None,
-                 progress: bool = False) -> RunResult:
+def run_scenario(
+    scenario: Scenario, *, tree: str | Path | None = None, progress: bool = False
+) -> RunResult:
     return Simulation(scenario, tree=tree).run(progress=progress)
 
 

@@ -13,8 +13,7 @@ if TYPE_CHECKING:
 def _stats(values: np.ndarray) -> dict[str, float]:
     if len(values) == 0:
         return {"max": 0.0, "min": 0.0, "mean": 0.0}
-    return {"max": float(values.max()), "min": float(values.min()),
-            "mean": float(values.mean())}
+    return {"max": float(values.max()), "min": float(values.min()), "mean": float(values.mean())}
 
 
 def summarise(sim: Simulation, status: str) -> dict[str, Any]:
@@ -28,16 +27,22 @@ def summarise(sim: Simulation, status: str) -> dict[str, Any]:
         "routing": int(c["conflict.routing"]),
         "routing_pairs": int(c["pairs.routing"]),
     }
-    conflicts["total"] = (conflicts["selection"] + conflicts["formation"] +
-                          conflicts["formation_contested"] + conflicts["routing"] +
-                          conflicts["routing_pairs"])
+    conflicts["total"] = (
+        conflicts["selection"]
+        + conflicts["formation"]
+        + conflicts["formation_contested"]
+        + conflicts["routing"]
+        + conflicts["routing_pairs"]
+    )
     consumed = w.initial_battery - w.battery
     planned = sum(r[2] for r in sim.formation_records)
     best = sum(r[3] for r in sim.formation_records)
     tasks = {
         str(tid): {
-            "status": t.status.value, "released_at": t.released_at,
-            "formed_at": t.first_formed_at, "completed_at": t.completed_at,
+            "status": t.status.value,
+            "released_at": t.released_at,
+            "formed_at": t.first_formed_at,
+            "completed_at": t.completed_at,
             "members": int(np.count_nonzero(w.assigned == tid)),
         }
         for tid, t in sorted(w.tasks.items())
@@ -55,10 +60,8 @@ def summarise(sim: Simulation, status: str) -> dict[str, Any]:
         "conflicts": conflicts,
         "routing_waits": int(c["wait.routing"]),
         "safety_holds": int(w.safety_holds),
-        "unresolved": {s: int(c[f"unresolved.{s}"]) for s in ("selection", "formation",
-                                                              "routing")},
-        "infeasible": {s: int(c[f"infeasible.{s}"]) for s in ("selection", "formation",
-                                                              "routing")},
+        "unresolved": {s: int(c[f"unresolved.{s}"]) for s in ("selection", "formation", "routing")},
+        "infeasible": {s: int(c[f"infeasible.{s}"]) for s in ("selection", "formation", "routing")},
         "comm": {
             "exchanges": sim.medium.stats.exchanges,
             "rounds": sim.medium.stats.rounds,
@@ -73,16 +76,24 @@ def summarise(sim: Simulation, status: str) -> dict[str, Any]:
             "communication": float(led.comm.sum()),
             "total": float(consumed.sum()),
             "per_robot": {
-                "moving": led.move.tolist(), "idle": led.idle.tolist(),
-                "communication": led.comm.tolist(), "consumed": consumed.tolist(),
+                "moving": led.move.tolist(),
+                "idle": led.idle.tolist(),
+                "communication": led.comm.tolist(),
+                "consumed": consumed.tolist(),
             },
         },
         "consumed": _stats(consumed),
         "distance": {"total": float(led.distance.sum()), "per_robot": led.distance.tolist()},
-        "formation_distance": {"planned": planned, "optimal": best,
-                               "ratio": planned / best if best > 0 else 1.0},
-        "battery": {**_stats(w.battery), "initial": w.initial_battery.tolist(),
-                    "final": w.battery.tolist()},
+        "formation_distance": {
+            "planned": planned,
+            "optimal": best,
+            "ratio": planned / best if best > 0 else 1.0,
+        },
+        "battery": {
+            **_stats(w.battery),
+            "initial": w.initial_battery.tolist(),
+            "final": w.battery.tolist(),
+        },
         "epochs": [{"tick": t, "reason": r} for t, r in sim.epoch_reasons],
         "deaths": [int(k + 1) for k in np.flatnonzero(~w.alive)],
         "trace_sha256": sim.trace.digest(),

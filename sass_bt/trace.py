@@ -53,8 +53,18 @@ class Trace:
                 pos, bat, stg = self.positions[i], self.batteries[i], self.stages[i]
                 task, alive = self.tasks[i], self.alive[i]
                 for k in range(self.n):
-                    out.writerow((tick, k + 1, repr(float(pos[k, 0])), repr(float(pos[k, 1])),
-                                  repr(float(bat[k])), stg[k], int(task[k]), int(alive[k])))
+                    out.writerow(
+                        (
+                            tick,
+                            k + 1,
+                            repr(float(pos[k, 0])),
+                            repr(float(pos[k, 1])),
+                            repr(float(bat[k])),
+                            stg[k],
+                            int(task[k]),
+                            int(alive[k]),
+                        )
+                    )
 
     def digest(self) -> str:
         """SHA-256 of the numeric trace: equal digests mean bit-identical runs."""

@@ -43,7 +43,13 @@ class Ledger:
 
     @classmethod
     def zeros(cls, n: int) -> Ledger:
-        return cls(*(np.zeros(n) for _ in range(4)), np.zeros(n, dtype=np.int64))
+        return cls(
+            move=np.zeros(n),
+            idle=np.zeros(n),
+            comm=np.zeros(n),
+            distance=np.zeros(n),
+            comm_rounds=np.zeros(n, dtype=np.int64),
+        )
 
 
 class World:

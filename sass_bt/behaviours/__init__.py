@@ -25,5 +25,4 @@ CONTROL_NODES: dict[str, type] = {
     "RunningIsFailure": py_trees.decorators.RunningIsFailure,
 }
 
-__all__ = ["CONTROL_NODES", "NeedsPriority", "negotiate", "operations", "perception",
-           "reflexes"]
+__all__ = ["CONTROL_NODES", "NeedsPriority", "negotiate", "operations", "perception", "reflexes"]

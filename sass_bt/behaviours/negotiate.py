@@ -96,8 +96,12 @@ class Negotiate(_Exchange):
 
     def update(self) -> S:
         self.io.stage = self.get_input("topic")
-        topic = _topic(self.get_input("topic"), self.get_input("epoch"),
-                       self.get_input("group"), self.get_input("level"))
+        topic = _topic(
+            self.get_input("topic"),
+            self.get_input("epoch"),
+            self.get_input("group"),
+            self.get_input("level"),
+        )
         got = self._exchange(topic, (self.get_input("queue"), self.get_input("plan")))
         if got is None:
             return S.RUNNING

@@ -37,7 +37,9 @@ class PlanSelection(SassBehaviour):
         "data": Port(tuple, description="robot data held"),
         "tasks": Port(tuple, description="released tasks, most urgent first"),
         "level": Port(int, default_value=0, description="needs-order keys in use minus one"),
-        "planner": Port(str, default_value="", description="selection planner id ('' = scenario's)"),
+        "planner": Port(
+            str, default_value="", description="selection planner id ('' = scenario's)"
+        ),
     }
     OUTPUT_PORTS = {
         "queue": Port(tuple, description="priority queue (robot ids)"),
@@ -105,7 +107,9 @@ class PlanFormation(SassBehaviour):
         "tasks": Port(tuple, description="released tasks"),
         "task": Port(int, description="this robot's task id"),
         "level": Port(int, default_value=0, description="needs-order keys in use minus one"),
-        "planner": Port(str, default_value="", description="formation planner id ('' = scenario's)"),
+        "planner": Port(
+            str, default_value="", description="formation planner id ('' = scenario's)"
+        ),
     }
     OUTPUT_PORTS = {
         "queue": Port(tuple, description="group priority queue (robot ids)"),
@@ -121,7 +125,8 @@ class PlanFormation(SassBehaviour):
         robots = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
         verts = geometry.polygon_vertices(task.center, task.radius, len(robots))
         request = FormationRequest(
-            task=task, robots=robots,
+            task=task,
+            robots=robots,
             vertices=tuple((float(x), float(y)) for x, y in verts),
             speed=io.step_length,
         )
@@ -198,9 +203,15 @@ class PlanRoute(SassBehaviour):
         goal = np.asarray(self.get_input("goal"), dtype=float)
         step = geometry.step_toward(pos[None, :], goal[None, :], io.step_length)[0]
         me: RobotInfo = self.get_input("self")
-        self._set_output("proposal", (me, (float(pos[0]), float(pos[1])),
-                                      (float(step[0]), float(step[1])),
-                                      (float(goal[0]), float(goal[1]))))
+        self._set_output(
+            "proposal",
+            (
+                me,
+                (float(pos[0]), float(pos[1])),
+                (float(step[0]), float(step[1])),
+                (float(goal[0]), float(goal[1])),
+            ),
+        )
         return S.SUCCESS
 
 
@@ -239,14 +250,17 @@ class CommunicateRoute(SassBehaviour):
                 return S.RUNNING
             near = tuple(v for _, v in got.items[1:])
             self._near = near
-            edges = self._edges(mine, near)
-            if not edges:
+            found = self._edges(mine, near)
+            if not found:
                 self._set_output("conflict_set", (mine,))
                 self._set_output("others", near)
                 return S.SUCCESS
-            io.report("pairs.routing", key=tuple(sorted(edges)), count=len(edges))
-            self._edge_datum = (tuple(edges), (mine, *[p for p in near if p[0].id in
-                                                       {e for ed in edges for e in ed}]))
+            for edge in found:
+                io.report("pairs.routing", key=edge)
+            self._edge_datum = (
+                tuple(found),
+                (mine, *[p for p in near if p[0].id in {e for ed in found for e in ed}]),
+            )
             io.post("route-edges", self._edge_datum, reach=reach)
             self._phase = 2
             return S.RUNNING
@@ -276,9 +290,16 @@ class CommunicateRoute(SassBehaviour):
         rad = np.array([p[0].radius for p in near])
         d = geometry.min_distance_during_motion(
             np.broadcast_to(np.asarray(mine[1]), pos.shape),
-            np.broadcast_to(np.asarray(mine[2]), step.shape), pos, step)
+            np.broadcast_to(np.asarray(mine[2]), step.shape),
+            pos,
+            step,
+        )
         hit = np.flatnonzero(np.asarray(d) < rad + me.radius + 1e-6)
-        return [tuple(sorted((me.id, near[h][0].id))) for h in hit.tolist()]  # type: ignore[misc]
+        out: list[tuple[int, int]] = []
+        for h in hit.tolist():
+            a, b = sorted((me.id, near[h][0].id))
+            out.append((a, b))
+        return out
 
 
 def _component(start: int, edges: set[tuple[int, int]]) -> set[int]:
@@ -354,16 +375,22 @@ class ExecuteRoute(SassBehaviour):
         by_id = {p[0].id: p for p in cset}
         queue = self.get_input("queue") if len(cset) > 1 else (io.id,)
         agents = tuple(
-            RouteAgent(id=i, position=by_id[i][1], goal=by_id[i][3],
-                       radius=by_id[i][0].radius, step=float(np.hypot(*by_id[i][2])) or
-                       io.step_length)
+            RouteAgent(
+                id=i,
+                position=by_id[i][1],
+                goal=by_id[i][3],
+                radius=by_id[i][0].radius,
+                step=float(np.hypot(*by_id[i][2])) or io.step_length,
+            )
             for i in queue
         )
-        moving = tuple((p[1][0], p[1][1], p[2][0], p[2][1], p[0].radius)
-                       for p in self.get_input("others"))
+        moving = tuple(
+            (p[1][0], p[1][1], p[2][0], p[2][1], p[0].radius) for p in self.get_input("others")
+        )
         reach = _reach(io.radius, io.step_length) * 2
-        request = RoutingRequest(agents=agents, obstacles=io.static_neighbours(reach),
-                                 moving=moving)
+        request = RoutingRequest(
+            agents=agents, obstacles=io.static_neighbours(reach), moving=moving
+        )
         plan = io.plan("routing", request, self.get_input("planner"))
         if isinstance(plan, Infeasible):
             io.report("infeasible.routing", key=plan.reason)

@@ -37,8 +37,9 @@ class AssessNeeds(SassBehaviour):
         "battery": Port(float, description="battery level in percent"),
         "tasks": Port(tuple, description="released tasks"),
         "task": Port(int, default_value=0, description="current task id, 0 = none"),
-        "critical_battery": Port(float, default_value=0.0,
-                                 description="below this the basic need is unmet"),
+        "critical_battery": Port(
+            float, default_value=0.0, description="below this the basic need is unmet"
+        ),
     }
     OUTPUT_PORTS = {
         "safety_met": Port(bool, description="no disc in contact"),
@@ -52,7 +53,9 @@ class AssessNeeds(SassBehaviour):
         io.critical_battery = self.get_input("critical_battery")
         gap, _ = io.nearest_clearance()
         self._set_output("safety_met", gap >= -1e-9)
-        self._set_output("basic_met", self.get_input("battery") > self.get_input("critical_battery"))
+        self._set_output(
+            "basic_met", self.get_input("battery") > self.get_input("critical_battery")
+        )
         tasks: tuple[TaskInfo, ...] = self.get_input("tasks")
         mine = self.get_input("task")
         ok = True

@@ -66,8 +66,16 @@ _CONTROL_PARAMS: dict[str, dict[str, type]] = {
     "Retry": {"num_failures": int},
     "Repeat": {"num_success": int},
 }
-_DECORATORS = {"Retry", "Repeat", "Inverter", "SuccessIsRunning", "FailureIsSuccess",
-               "FailureIsRunning", "RunningIsFailure", "RestartOnChange"}
+_DECORATORS = {
+    "Retry",
+    "Repeat",
+    "Inverter",
+    "SuccessIsRunning",
+    "FailureIsSuccess",
+    "FailureIsRunning",
+    "RunningIsFailure",
+    "RestartOnChange",
+}
 
 
 class _Fail:
@@ -80,8 +88,9 @@ class _Fail:
     def line(self, where: tuple[str | int, ...]) -> int | None:
         return line_of(self.lines, where)
 
-    def __call__(self, where: tuple[str | int, ...], place: str | None, problem: str,
-                 fix: str | None = None) -> TreeError:
+    def __call__(
+        self, where: tuple[str | int, ...], place: str | None, problem: str, fix: str | None = None
+    ) -> TreeError:
         return TreeError(problem, file=self.path, line=self.line(where), place=place, fix=fix)
 
 
@@ -100,22 +109,38 @@ def parse_tree_document(data: Any, *, lines: Located, path: str) -> TreeDocument
     fail = _Fail(path, lines)
 
     if not isinstance(data, dict):
-        raise fail((), None, "a tree file is a mapping with 'format', 'main' and 'trees'",
-                   "see trees/sass.yaml")
+        raise fail(
+            (),
+            None,
+            "a tree file is a mapping with 'format', 'main' and 'trees'",
+            "see trees/sass.yaml",
+        )
     for key in data:
         if key not in {"format", "main", "trees", "description"}:
-            raise fail((key,), None, f"unknown field '{key}'",
-                       did_you_mean(str(key), ["format", "main", "trees", "description"]))
+            raise fail(
+                (key,),
+                None,
+                f"unknown field '{key}'",
+                did_you_mean(str(key), ["format", "main", "trees", "description"]),
+            )
     if data.get("format") != FORMAT_VERSION:
-        raise fail(("format",), None, f"format {data.get('format')!r} is not supported",
-                   f"write 'format: {FORMAT_VERSION}'")
+        raise fail(
+            ("format",),
+            None,
+            f"format {data.get('format')!r} is not supported",
+            f"write 'format: {FORMAT_VERSION}'",
+        )
     trees_raw = data.get("trees")
     if not isinstance(trees_raw, dict) or not trees_raw:
         raise fail(("trees",), None, "no trees", "add 'trees:' with at least one named tree")
     main = data.get("main", next(iter(trees_raw)))
     if main not in trees_raw:
-        raise fail(("main",), None, f"main tree '{main}' is not defined",
-                   did_you_mean(str(main), trees_raw))
+        raise fail(
+            ("main",),
+            None,
+            f"main tree '{main}' is not defined",
+            did_you_mean(str(main), trees_raw),
+        )
     types = node_types()
     trees: dict[str, NodeSpec] = {}
     ports: dict[str, dict[str, str]] = {}
@@ -126,8 +151,12 @@ def parse_tree_document(data: Any, *, lines: Located, path: str) -> TreeDocument
         extra = set(body) - {"root", "ports", "description"}
         if extra:
             key = sorted(extra)[0]
-            raise fail((*where, key), tname, f"unknown field '{key}'",
-                       did_you_mean(key, ["root", "ports", "description"]))
+            raise fail(
+                (*where, key),
+                tname,
+                f"unknown field '{key}'",
+                did_you_mean(key, ["root", "ports", "description"]),
+            )
         tports = body.get("ports") or {}
         if not isinstance(tports, dict):
             raise fail((*where, "ports"), tname, "ports must map names to descriptions")
@@ -138,15 +167,24 @@ def parse_tree_document(data: Any, *, lines: Located, path: str) -> TreeDocument
     return doc
 
 
-def _parse_node(raw: Any, where: tuple[str | int, ...], parent: str, types: dict[str, type],
-                fail: Any) -> NodeSpec:
+def _parse_node(
+    raw: Any, where: tuple[str | int, ...], parent: str, types: dict[str, type], fail: Any
+) -> NodeSpec:
     if not isinstance(raw, dict):
-        raise fail(where, parent, f"a node is a mapping, got {raw!r}",
-                   "write '{type: Sequence, children: [...]}'")
+        raise fail(
+            where,
+            parent,
+            f"a node is a mapping, got {raw!r}",
+            "write '{type: Sequence, children: [...]}'",
+        )
     for key in raw:
         if key not in _NODE_FIELDS:
-            raise fail((*where, key), parent, f"unknown field '{key}'",
-                       did_you_mean(str(key), _NODE_FIELDS))
+            raise fail(
+                (*where, key),
+                parent,
+                f"unknown field '{key}'",
+                did_you_mean(str(key), _NODE_FIELDS),
+            )
     ntype = raw.get("type")
     if not isinstance(ntype, str):
         raise fail(where, parent, "node without a 'type'", "add 'type: <NodeType>'")
@@ -162,13 +200,27 @@ def _parse_node(raw: Any, where: tuple[str | int, ...], parent: str, types: dict
             raise fail((*where, "remap"), path, "remap maps subtree keys to '{parent_key}'")
         for k, v in remap.items():
             if not is_reference(v) and not isinstance(v, (int, float, bool, str)):
-                raise fail((*where, "remap", k), path, f"remap value {v!r} is not a key or "
-                           "a literal", "write '{key}' or a number/string")
-        return NodeSpec(type=ntype, name=name, path=path, line=line, tree=tree,
-                        remap={str(k): v for k, v in remap.items()})
+                raise fail(
+                    (*where, "remap", k),
+                    path,
+                    f"remap value {v!r} is not a key or a literal",
+                    "write '{key}' or a number/string",
+                )
+        return NodeSpec(
+            type=ntype,
+            name=name,
+            path=path,
+            line=line,
+            tree=tree,
+            remap={str(k): v for k, v in remap.items()},
+        )
     if ntype not in types:
-        raise fail((*where, "type"), path, f"unknown node type '{ntype}'",
-                   did_you_mean(ntype, [*types, "SubTree"]))
+        raise fail(
+            (*where, "type"),
+            path,
+            f"unknown node type '{ntype}'",
+            did_you_mean(ntype, [*types, "SubTree"]),
+        )
     cls = types[ntype]
     ports = raw.get("ports") or {}
     params = raw.get("params") or {}
@@ -180,17 +232,29 @@ def _parse_node(raw: Any, where: tuple[str | int, ...], parent: str, types: dict
         declared: dict[str, PortInformation] = {**cls.INPUT_PORTS, **cls.OUTPUT_PORTS}
         for port, value in ports.items():
             if port not in declared:
-                raise fail((*where, "ports", port), path, f"unknown port '{port}'",
-                           did_you_mean(str(port), declared))
+                raise fail(
+                    (*where, "ports", port),
+                    path,
+                    f"unknown port '{port}'",
+                    did_you_mean(str(port), declared),
+                )
             if port in cls.OUTPUT_PORTS and not is_reference(value):
-                raise fail((*where, "ports", port), path, f"output port '{port}' must name a "
-                           f"blackboard key, got {value!r}", "write '{key}'")
+                raise fail(
+                    (*where, "ports", port),
+                    path,
+                    f"output port '{port}' must name a blackboard key, got {value!r}",
+                    "write '{key}'",
+                )
             if not is_reference(value):
                 _check_literal(value, declared[port], (*where, "ports", port), path, fail)
         for port, info in cls.INPUT_PORTS.items():
             if info.required and not info.has_default and port not in ports:
-                raise fail(where, path, f"missing required port '{port}'",
-                           f"add 'ports: {{{port}: \"{{key}}\"}}' ({info.description})")
+                raise fail(
+                    where,
+                    path,
+                    f"missing required port '{port}'",
+                    f"add 'ports: {{{port}: \"{{key}}\"}}' ({info.description})",
+                )
     elif ports:
         raise fail((*where, "ports"), path, f"'{ntype}' has no ports")
     allowed = _CONTROL_PARAMS.get(ntype, {})
@@ -198,11 +262,18 @@ def _parse_node(raw: Any, where: tuple[str | int, ...], parent: str, types: dict
         allowed = {}
     for key, value in params.items():
         if key not in allowed:
-            raise fail((*where, "params", key), path, f"unknown parameter '{key}'",
-                       did_you_mean(str(key), allowed) if allowed else f"'{ntype}' takes none")
+            raise fail(
+                (*where, "params", key),
+                path,
+                f"unknown parameter '{key}'",
+                did_you_mean(str(key), allowed) if allowed else f"'{ntype}' takes none",
+            )
         if not isinstance(value, allowed[key]) or (allowed[key] is int and isinstance(value, bool)):
-            raise fail((*where, "params", key), path, f"parameter '{key}' must be "
-                       f"{allowed[key].__name__}, got {value!r}")
+            raise fail(
+                (*where, "params", key),
+                path,
+                f"parameter '{key}' must be {allowed[key].__name__}, got {value!r}",
+            )
     raw_children = raw.get("children") or []
     if not isinstance(raw_children, list):
         raise fail((*where, "children"), path, "children must be a list")
@@ -212,8 +283,7 @@ def _parse_node(raw: Any, where: tuple[str | int, ...], parent: str, types: dict
     )
     is_composite = isinstance(cls, type) and issubclass(cls, py_trees.composites.Composite)
     if ntype in _DECORATORS and len(children) != 1:
-        raise fail(where, path, f"decorator '{ntype}' takes exactly one child, "
-                   f"has {len(children)}")
+        raise fail(where, path, f"decorator '{ntype}' takes exactly one child, has {len(children)}")
     if not is_composite and ntype not in _DECORATORS and children:
         raise fail((*where, "children"), path, f"'{ntype}' is a leaf and takes no children")
     if is_composite and not children:
@@ -225,14 +295,26 @@ def _parse_node(raw: Any, where: tuple[str | int, ...], parent: str, types: dict
     names = [c.name for c in children]
     dup = {n for n in names if names.count(n) > 1}
     if dup:
-        raise fail((*where, "children"), path, f"two children named '{sorted(dup)[0]}'",
-                   "give siblings distinct names")
-    return NodeSpec(type=ntype, name=name, path=path, line=line, ports=dict(ports),
-                    params=dict(params), children=children)
+        raise fail(
+            (*where, "children"),
+            path,
+            f"two children named '{sorted(dup)[0]}'",
+            "give siblings distinct names",
+        )
+    return NodeSpec(
+        type=ntype,
+        name=name,
+        path=path,
+        line=line,
+        ports=dict(ports),
+        params=dict(params),
+        children=children,
+    )
 
 
-def _check_literal(value: Any, info: PortInformation, where: tuple[str | int, ...], path: str,
-                   fail: Any) -> None:
+def _check_literal(
+    value: Any, info: PortInformation, where: tuple[str | int, ...], path: str, fail: Any
+) -> None:
     want = info.data_type
     ok = True
     if want is bool:
@@ -247,8 +329,12 @@ def _check_literal(value: Any, info: PortInformation, where: tuple[str | int, ..
         ok = False
     if not ok:
         name = getattr(want, "__name__", str(want))
-        raise fail(where, path, f"port expects {name}, got literal {value!r}",
-                   "write a literal of that type or a blackboard key '{key}'")
+        raise fail(
+            where,
+            path,
+            f"port expects {name}, got literal {value!r}",
+            "write a literal of that type or a blackboard key '{key}'",
+        )
 
 
 def _check_subtrees(doc: TreeDocument, fail: Any) -> None:
@@ -256,18 +342,26 @@ def _check_subtrees(doc: TreeDocument, fail: Any) -> None:
         if node.type == "SubTree":
             assert node.tree is not None
             if node.tree not in doc.trees:
-                raise fail(where, node.path, f"unknown subtree '{node.tree}'",
-                           did_you_mean(node.tree, doc.trees))
+                raise fail(
+                    where,
+                    node.path,
+                    f"unknown subtree '{node.tree}'",
+                    did_you_mean(node.tree, doc.trees),
+                )
             if node.tree in stack:
                 chain = " -> ".join((*stack, node.tree))
-                raise fail(where, node.path, f"recursive subtree: {chain}",
-                           "a tree may not contain itself")
+                raise fail(
+                    where, node.path, f"recursive subtree: {chain}", "a tree may not contain itself"
+                )
             declared = doc.ports.get(node.tree, {})
             for key in node.remap:
                 if declared and key not in declared:
-                    raise fail((*where, "remap", key), node.path,
-                               f"subtree '{node.tree}' has no port '{key}'",
-                               did_you_mean(key, declared))
+                    raise fail(
+                        (*where, "remap", key),
+                        node.path,
+                        f"subtree '{node.tree}' has no port '{key}'",
+                        did_you_mean(key, declared),
+                    )
             visit(doc.trees[node.tree], (*stack, node.tree), ("trees", node.tree, "root"))
             return
         for i, child in enumerate(node.children):
@@ -302,8 +396,9 @@ def _resolve(value: Any, ns: str, table: dict[str, Any]) -> str:
     return _const(value)
 
 
-def _build(spec: NodeSpec, doc: TreeDocument, types: dict[str, type], ns: str,
-           table: dict[str, Any]) -> py_trees.behaviour.Behaviour:
+def _build(
+    spec: NodeSpec, doc: TreeDocument, types: dict[str, type], ns: str, table: dict[str, Any]
+) -> py_trees.behaviour.Behaviour:
     if spec.type == "SubTree":
         assert spec.tree is not None
         sub_ns = f"{ns}/{spec.name}"
@@ -316,11 +411,13 @@ def _build(spec: NodeSpec, doc: TreeDocument, types: dict[str, type], ns: str,
     if spec.type == "Parallel":
         policy = params.pop("policy", "SuccessOnAll")
         sync = params.pop("synchronise", True)
-        kwargs["policy"] = (py_trees.common.ParallelPolicy.SuccessOnOne() if policy ==
-                            "SuccessOnOne" else py_trees.common.ParallelPolicy.SuccessOnAll(
-                                synchronise=sync))
+        kwargs["policy"] = (
+            py_trees.common.ParallelPolicy.SuccessOnOne()
+            if policy == "SuccessOnOne"
+            else py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=sync)
+        )
     kwargs.update(params)
-    sig = inspect.signature(cls.__init__)
+    sig = inspect.signature(cls)
     if "children" in sig.parameters:
         kwargs["children"] = children
     elif "child" in sig.parameters:
