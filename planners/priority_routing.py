@@ -15,8 +15,11 @@ Two additions keep the set from locking up where the paper's plain rule does:
   straight line, the next corner of the shortest way around them (``geodesic``): a robot
   arriving late at a formation circles the robots already seated instead of pushing into the
   pocket between two of them for ever;
-* an agent that waits claims its straight step; an agent behind it that stands in that claim
-  makes way (any heading, ignoring the slack), and no agent behind steps into it (``make_way``).
+* right of way (``make_way``): an agent whose best motion is kept from being free only by
+  agents behind it claims that motion; the agents behind keep out of the claim, and one that
+  stands in it makes way (any heading, ignoring the slack, and claiming in turn what it needs:
+  priority inheritance down the queue), so a higher-priority robot is never held up for ever
+  by a lower one that could have moved.
 """
 
 from __future__ import annotations
@@ -202,7 +205,8 @@ class PriorityRouting:
             goal,
             static_xy,
             static_r + radius + self.clearance,
-            resolution=self.resolution or radius / 2.0,
+            resolution=self.resolution or max(radius / 2.0, 1.0),
+            tol=self.clearance,
         )
         return goal if waypoint is None else waypoint
 
@@ -250,48 +254,59 @@ class PriorityRouting:
     ) -> tuple[np.ndarray | None, np.ndarray | None]:
         """The motion this agent takes (``None`` to wait) and the step it claims, if any.
 
-        It takes the first free candidate that keeps out of every claim of the agents ahead.
-        If it stands in such a claim it may also take an escape (any heading) that leaves it;
-        failing that it takes any free candidate, since waiting would not clear the claim.
-        Otherwise it waits rather than step into a claim. Its claim is its best option that
-        only agents behind it, which can still make way, keep from being free: they will keep
-        out of it, or leave it, which is priority inheritance down the queue.
+        Preference: the candidates that keep out of every claim of the agents ahead, in
+        order; then, if the agent stands in a claim, the escapes (any heading) that take it
+        farther from the claims, farthest first; then, still standing in one, any candidate,
+        since waiting would not clear it. It takes the first of these that is free, or waits.
+        It claims the first that only agents behind it, which can still make way, keep from
+        being free: they will keep out of it or leave it (priority inheritance down the queue).
         """
         if len(candidates) == 0:
             return None, None
         if not self.make_way:
             hits = np.flatnonzero(discs.free(row, position, radius, candidates, self.clearance))
             return (candidates[hits[0]] if len(hits) else None), None
-        blocking = bool(claims) and bool(self._in_claims(position[None, :], radius, claims)[0])
+        if claims:
+            margin_now = float(self._claim_margin(position[None, :], radius, claims)[0])
+        else:
+            margin_now = math.inf
+        blocking = margin_now < 0.0
         escapes = _escapes(position, target, step) if blocking else np.empty((0, 2))
         options = np.concatenate((candidates, escapes))
+        margin = (
+            self._claim_margin(position + options, radius, claims)
+            if claims
+            else np.full(len(options), math.inf)
+        )
+        outside = np.flatnonzero(margin >= 0.0)
+        order = [outside]
+        if blocking:
+            away = np.flatnonzero((margin < 0.0) & (margin > margin_now + 1e-9))
+            order.append(away[np.argsort(-margin[away], kind="stable")])
+        preferred = np.concatenate(order)
         free = discs.free(row, position, radius, options, self.clearance)
         free_ahead = discs.free(row, position, radius, options, self.clearance, ahead_only=True)
-        outside = ~self._in_claims(position + options, radius, claims) if claims else free
-        best = np.flatnonzero(free_ahead & outside)
+        best = preferred[free_ahead[preferred]]
         claim = options[best[0]] if len(best) and not free[best[0]] else None
-        hits = np.flatnonzero(free & outside)
-        if len(hits):
-            return options[hits[0]], claim
         if blocking:
-            hits = np.flatnonzero(free[: len(candidates)])
-            return (candidates[hits[0]] if len(hits) else None), claim
-        return None, claim
+            preferred = np.concatenate((preferred, np.flatnonzero(margin[: len(candidates)] < 0)))
+        hits = preferred[free[preferred]]
+        return (options[hits[0]] if len(hits) else None), claim
 
-    def _in_claims(
+    def _claim_margin(
         self,
         ends: np.ndarray,
         radius: float,
         claims: list[tuple[np.ndarray, np.ndarray, float]],
     ) -> np.ndarray:
-        """Whether a disc resting at each of ``ends`` would block one of the claimed steps."""
+        """How far a disc resting at each of ``ends`` keeps out of the claimed steps (< 0: in)."""
         origin = np.array([c[0] for c in claims])
         motion = np.array([c[1] for c in claims])
         needed = np.array([c[2] for c in claims]) + radius + self.clearance
         gap = geometry.min_distance_during_motion(
             origin[None, :, :], motion[None, :, :], ends[:, None, :], np.zeros(2)
         )
-        return np.any(np.asarray(gap) < needed[None, :], axis=1)
+        return np.min(np.asarray(gap) - needed[None, :], axis=1)
 
 
 # --------------------------------------------------------------------------- helpers

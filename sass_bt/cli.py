@@ -12,7 +12,6 @@ from typing import Any
 
 from .errors import SassError
 
-
 # Each of these modules adds its sub-commands with ``register(subparsers)``.
 _SUBCOMMANDS = ("sass_bt.trees.cli", "sass_bt.planners_cli", "sass_bt.experiments.cli")
 

@@ -280,6 +280,7 @@ def waypoint_around_discs(
     *,
     resolution: float,
     max_cells: int = 250_000,
+    tol: float = 1e-6,
 ) -> FloatArray | None:
     """The farthest point of a shortest path from ``start`` to ``goal`` that ``start`` sees.
 
@@ -291,12 +292,14 @@ def waypoint_around_discs(
     farthest vertex visible from ``start`` along a clear segment. Steering at it each tick is a
     navigation function: unlike a purely local detour it has no dead end in a pocket between
     discs. ``None`` means the goal cannot be reached (it lies inside a disc or is walled in).
+    A segment is clear when it keeps ``tol`` short of ``radii`` or more from every centre, so
+    that a start touching a disc can still leave along its tangent.
     """
     a = np.asarray(start, dtype=float).reshape(2)
     g = np.asarray(goal, dtype=float).reshape(2)
     c = np.asarray(centers, dtype=float).reshape(-1, 2)
     r = np.broadcast_to(np.asarray(radii, dtype=float), (len(c),))
-    if len(c) == 0 or np.all(segment_distances(a, g, c)[0] >= r):
+    if len(c) == 0 or np.all(segment_distances(a, g, c)[0] >= r - tol):
         return g
     h = float(resolution)
     if not h > 0.0:
@@ -358,7 +361,7 @@ def waypoint_around_discs(
     if len(near) == 0:
         return None
     points = np.column_stack((xs[near % nx], ys[near // nx]))
-    seen = np.all(segment_distances(a, points, c) >= r, axis=1)
+    seen = np.all(segment_distances(a, points, c) >= r - tol, axis=1)
     if not seen.any():
         return None
     near, points = near[seen], points[seen]
@@ -371,7 +374,7 @@ def waypoint_around_discs(
     nodes = np.asarray(path)
     vertices = np.column_stack((xs[nodes % nx], ys[nodes // nx]))
     vertices[-1] = g
-    clear = np.all(segment_distances(a, vertices, c) >= r, axis=1)
+    clear = np.all(segment_distances(a, vertices, c) >= r - tol, axis=1)
     blocked = np.flatnonzero(~clear)
     last = len(vertices) - 1 if len(blocked) == 0 else max(int(blocked[0]) - 1, 0)
     if np.hypot(*(vertices[last] - a)) < 1e-9 and last + 1 < len(vertices):

@@ -155,6 +155,12 @@ class RoutingPlan:
 
 @runtime_checkable
 class SelectionPlanner(Protocol):
+    """A selection planner: ``__init__(**params)`` only stores its declared parameters."""
+
+    ID: ClassVar[str]
+    """Its registry id, lower-kebab (``cata-u``); the entry-point name."""
+    KIND: ClassVar[str]
+    """``"selection"``."""
     PARAMETERS: ClassVar[tuple[Parameter, ...]]
 
     def plan(
@@ -164,6 +170,12 @@ class SelectionPlanner(Protocol):
 
 @runtime_checkable
 class FormationPlanner(Protocol):
+    """A formation planner: ``__init__(**params)`` only stores its declared parameters."""
+
+    ID: ClassVar[str]
+    """Its registry id, lower-kebab (``cata-u``); the entry-point name."""
+    KIND: ClassVar[str]
+    """``"formation"``."""
     PARAMETERS: ClassVar[tuple[Parameter, ...]]
 
     def plan(
@@ -173,6 +185,12 @@ class FormationPlanner(Protocol):
 
 @runtime_checkable
 class RoutingPlanner(Protocol):
+    """A routing planner: ``__init__(**params)`` only stores its declared parameters."""
+
+    ID: ClassVar[str]
+    """Its registry id, lower-kebab (``cata-u``); the entry-point name."""
+    KIND: ClassVar[str]
+    """``"routing"``."""
     PARAMETERS: ClassVar[tuple[Parameter, ...]]
 
     def plan(
@@ -181,3 +199,21 @@ class RoutingPlanner(Protocol):
 
 
 KINDS = ("selection", "formation", "routing")
+
+PROTOCOLS: dict[str, type] = {
+    "selection": SelectionPlanner,
+    "formation": FormationPlanner,
+    "routing": RoutingPlanner,
+}
+"""The contract of each kind."""
+
+REQUEST_TYPES: dict[str, type] = {
+    "selection": SelectionRequest,
+    "formation": FormationRequest,
+    "routing": RoutingRequest,
+}
+PLAN_TYPES: dict[str, type] = {
+    "selection": SelectionPlan,
+    "formation": FormationPlan,
+    "routing": RoutingPlan,
+}

@@ -1,12 +1,20 @@
 """The planner registry: Python entry points, one group per kind, resolved lazily by name.
 
 Built-in planners are registered through the same entry points as a third party's
-(``pyproject.toml``); ``module:Class`` names an unpublished planner directly.
+(``pyproject.toml``, group ``sass_bt.planners.<kind>``); ``module:Class`` names an
+unpublished planner directly. Listing reads only the installed metadata: a planner's module
+is imported when a scenario, a tree node or a tool asks for it by name, so one broken plugin
+cannot stop the others. Two distributions registering the same id is an error as soon as that
+id is asked for (and ``sass planners list`` shows both).
+
+Every failure is a :class:`~sass_bt.errors.PlannerError` of one line that names the planner,
+the parameter and the known alternatives, so the command line can print it as it is.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import importlib
 from importlib import metadata
 from typing import Any
@@ -19,77 +27,191 @@ GROUP = "sass_bt.planners.{kind}"
 
 @dataclasses.dataclass(frozen=True)
 class PlannerSpec:
+    """One installed planner as its entry point declares it (nothing imported yet)."""
+
     id: str
     kind: str
-    target: str
+    entry_point: str
+    """``module:Class``."""
     distribution: str | None
+    version: str | None = None
+    clashes: tuple[PlannerSpec, ...] = ()
+    """Other installed planners of the same kind registered under the same id."""
 
+    @property
+    def group(self) -> str:
+        return GROUP.format(kind=self.kind)
 
-def _entry_points(kind: str) -> dict[str, PlannerSpec]:
-    found: dict[str, PlannerSpec] = {}
-    for ep in metadata.entry_points(group=GROUP.format(kind=kind)):
-        dist = ep.dist.name if ep.dist is not None else None
-        if ep.name in found and found[ep.name].target != ep.value:
+    @property
+    def origin(self) -> str:
+        """Where it comes from: distribution and entry point."""
+        dist = self.distribution or "unknown distribution"
+        if self.version:
+            dist += f" {self.version}"
+        return f"{dist}, entry point {self.group}: {self.id} = {self.entry_point}"
+
+    def load(self) -> type:
+        """The planner class (imports its module)."""
+        if self.clashes:
+            others = "; ".join(spec.origin for spec in (self, *self.clashes))
             raise PlannerError(
-                f"planner id '{ep.name}' ({kind}) is registered twice: by "
-                f"{found[ep.name].distribution} ({found[ep.name].target}) and by {dist} "
-                f"({ep.value})",
-                fix="uninstall one of them or rename its entry point",
+                f"{self.kind} planner id '{self.id}' is registered more than once: {others}",
+                fix="uninstall one of the distributions or rename its entry point",
             )
-        found[ep.name] = PlannerSpec(ep.name, kind, ep.value, dist)
+        cls = _import(self.entry_point, f"{self.kind} planner '{self.id}' ({self.origin})")
+        return _checked_class(cls, self.kind, self.id)
+
+
+def _scan(kind: str) -> list[PlannerSpec]:
+    """Every entry point of ``kind``, in discovery order, duplicates included."""
+    found: list[PlannerSpec] = []
+    for ep in metadata.entry_points(group=GROUP.format(kind=kind)):
+        dist = ep.dist
+        found.append(
+            PlannerSpec(
+                id=ep.name,
+                kind=kind,
+                entry_point=ep.value,
+                distribution=dist.name if dist is not None else None,
+                version=dist.version if dist is not None else None,
+            )
+        )
     return found
 
 
-def available(kind: str) -> dict[str, PlannerSpec]:
-    """Every installed planner of ``kind`` by id."""
+def _check_kind(kind: str) -> None:
     if kind not in KINDS:
         raise PlannerError(f"unknown planner kind '{kind}'", fix=did_you_mean(kind, KINDS))
-    return _entry_points(kind)
 
 
-def resolve(kind: str, name: str) -> Any:
-    """The planner class named ``name`` (an entry-point id or ``module:Class``)."""
+def available(kind: str) -> dict[str, PlannerSpec]:
+    """Every installed planner of ``kind`` by id, sorted; nothing is imported."""
+    _check_kind(kind)
+    by_id: dict[str, list[PlannerSpec]] = {}
+    for spec in _scan(kind):
+        by_id.setdefault(spec.id, []).append(spec)
+    return {
+        name: dataclasses.replace(specs[0], clashes=tuple(specs[1:]))
+        for name, specs in sorted(by_id.items())
+    }
+
+
+def specs(kind: str | None = None) -> list[PlannerSpec]:
+    """The installed planners of ``kind`` (or of every kind, in ``KINDS`` order)."""
+    kinds = KINDS if kind is None else (kind,)
+    return [spec for k in kinds for spec in available(k).values()]
+
+
+def spec(kind: str, name: str) -> PlannerSpec:
+    """The installed planner ``name`` of ``kind``, or an error naming the known ones."""
+    known = available(kind)
+    if name not in known:
+        hint = did_you_mean(name, known) if known else "none is installed"
+        raise PlannerError(f"unknown {kind} planner '{name}'", fix=hint)
+    return known[name]
+
+
+def resolve(kind: str, name: str) -> type:
+    """The planner class named ``name``: an installed id, or ``module:Class``."""
+    _check_kind(kind)
     if ":" in name:
-        module, _, attr = name.partition(":")
-        try:
-            cls = getattr(importlib.import_module(module), attr)
-        except (ImportError, AttributeError) as exc:
-            raise PlannerError(
-                f"cannot import planner '{name}': {exc}", fix="check the module path and class name"
-            ) from None
-    else:
-        specs = available(kind)
-        if name not in specs:
-            raise PlannerError(f"unknown {kind} planner '{name}'", fix=did_you_mean(name, specs))
-        cls = resolve(kind, specs[name].target)
-    if not hasattr(cls, "plan") or not hasattr(cls, "PARAMETERS"):
-        raise PlannerError(f"'{name}' is not a {kind} planner (it needs PARAMETERS and plan())")
-    return cls
+        return _checked_class(_import(name, f"{kind} planner '{name}'"), kind, name)
+    return spec(kind, name).load()
 
 
 def create(kind: str, name: str, params: dict[str, Any] | None = None) -> Any:
-    """Instantiate a planner with checked parameters."""
+    """A planner instance built from checked (and, where lossless, converted) parameters."""
     cls = resolve(kind, name)
-    params = dict(params or {})
-    declared: dict[str, Parameter] = {p.name: p for p in cls.PARAMETERS}
-    for key, value in params.items():
+    what = f"{kind} planner '{name}'"
+    values = check_params(cls, params, what=what)
+    try:
+        return cls(**values)
+    except (TypeError, ValueError) as exc:
+        raise PlannerError(f"{what}: {_without_owner(str(exc), name, cls)}") from None
+
+
+def check_params(cls: type, params: dict[str, Any] | None, *, what: str) -> dict[str, Any]:
+    """``params`` checked against ``cls.PARAMETERS``: names known, values of the declared type.
+
+    Conversions that lose nothing are made: an ``int`` where a ``float`` is declared, a list
+    (as YAML writes it) where a ``tuple`` is. ``None`` is accepted where it is the default.
+    """
+    declared: dict[str, Parameter] = {p.name: p for p in getattr(cls, "PARAMETERS", ())}
+    out: dict[str, Any] = {}
+    for key, value in (params or {}).items():
         if key not in declared:
             raise PlannerError(
-                f"{kind} planner '{name}' has no parameter '{key}'",
-                fix=did_you_mean(key, declared) if declared else "it takes none",
+                f"{what} has no parameter '{key}'",
+                fix=did_you_mean(str(key), declared) if declared else "it takes no parameters",
             )
-        want = declared[key].type
-        ok = isinstance(value, want) and not (want in (int, float) and isinstance(value, bool))
-        if want is float and isinstance(value, int) and not isinstance(value, bool):
-            params[key] = float(value)
-            ok = True
-        if not ok:
-            raise PlannerError(
-                f"{kind} planner '{name}': parameter '{key}' must be {want.__name__}, got "
-                f"{value!r}",
-                fix=f"{key}: {declared[key].description}",
-            )
+        out[key] = _coerce(declared[key], value, what=what)
+    return out
+
+
+def _coerce(parameter: Parameter, value: Any, *, what: str) -> Any:
+    want = parameter.type
+    is_number = isinstance(value, int | float) and not isinstance(value, bool)
+    if value is None and parameter.default is None:
+        return None
+    if want is float and is_number:
+        return float(value)
+    if want is tuple and isinstance(value, list):
+        return tuple(value)
+    if isinstance(value, want) and (is_number or want not in (int, float)):
+        return value
+    raise PlannerError(
+        f"{what}: parameter '{parameter.name}' must be {describe_type(parameter)}, got "
+        f"{type(value).__name__} {value!r}",
+        fix=f"{parameter.name}: {parameter.description}",
+    )
+
+
+def describe_type(parameter: Parameter) -> str:
+    """``float``, or ``float or None`` when ``None`` is the default."""
+    name = getattr(parameter.type, "__name__", str(parameter.type))
+    return f"{name} or None" if parameter.default is None else name
+
+
+def _without_owner(message: str, name: str, cls: type) -> str:
+    """Drop a leading ``planner 'id': `` or ``id: `` the planner already put in its message."""
+    ids = {name, str(getattr(cls, "ID", name))}
+    for owner in ids:
+        for prefix in (f"planner '{owner}': ", f"{owner}: "):
+            if message.startswith(prefix):
+                return message[len(prefix) :]
+    return message
+
+
+def _import(target: str, what: str) -> Any:
+    module, _, attr = target.partition(":")
+    module, attr = module.strip(), attr.split("[", 1)[0].strip()
+    if not module or not attr:
+        raise PlannerError(f"{what}: '{target}' is not 'module:Class'")
     try:
-        return cls(**params)
-    except (TypeError, ValueError) as exc:
-        raise PlannerError(f"{kind} planner '{name}': {exc}") from None
+        return functools.reduce(getattr, attr.split("."), importlib.import_module(module))
+    except ImportError as exc:
+        raise PlannerError(
+            f"{what} cannot be imported: {exc}", fix="check the module path"
+        ) from None
+    except AttributeError:
+        raise PlannerError(
+            f"{what}: module '{module}' has no attribute '{attr}'", fix="check the class name"
+        ) from None
+
+
+def _checked_class(obj: Any, kind: str, name: str) -> type:
+    what = f"'{name}'"
+    if not isinstance(obj, type):
+        raise PlannerError(f"{what} is not a planner class but {type(obj).__name__} {obj!r}")
+    declared = getattr(obj, "PARAMETERS", None)
+    if not callable(getattr(obj, "plan", None)) or not isinstance(declared, tuple):
+        raise PlannerError(
+            f"{what} ({obj.__module__}.{obj.__qualname__}) is not a {kind} planner",
+            fix="a planner class has a PARAMETERS tuple and a plan(request, *, rng) method",
+        )
+    if not all(isinstance(p, Parameter) for p in declared):
+        raise PlannerError(f"{what}: PARAMETERS must hold sass_bt.planning.Parameter entries")
+    own_kind = getattr(obj, "KIND", kind)
+    if own_kind != kind:
+        raise PlannerError(f"{what} is a {own_kind} planner, not a {kind} planner")
+    return obj

@@ -6,7 +6,7 @@ node its hardware) and never touch the world or another robot directly.
 
 from __future__ import annotations
 
-from collections.abc import Hashable
+from collections.abc import Callable, Hashable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -120,6 +120,11 @@ class RobotInterface:
     def plan(self, kind: str, request: Hashable, planner: str = "") -> Any:
         """Call this robot's planner of ``kind`` (pure, so equal requests share one answer)."""
         return self._sim.call_planner(kind, request, planner)
+
+    def shared(self, key: Hashable, compute: Callable[[], Any]) -> Any:
+        """A pure computation over data this robot holds; robots holding the same data
+        would compute the same, so the simulator computes it once per tick."""
+        return self._sim.shared(key, compute)
 
     # -------------------------------------------------------------- actuation
 

@@ -552,13 +552,6 @@ def _tasks(r: _Reader, spec: Any, order: Any) -> tuple[TaskSpec, ...]:
 def _check_feasible(
     r: _Reader, tasks: tuple[TaskSpec, ...], n: int, caps: tuple[frozenset[str], ...]
 ) -> None:
-    need = sum(t.min_robots for t in tasks if t.release_after is None)
-    if need > n:
-        raise r.fail(
-            ("tasks",),
-            f"the tasks released together need {need} robots but the scenario has {n}",
-            "add robots or lower the tasks' min_robots",
-        )
     for i, t in enumerate(tasks):
         if t.min_robots > n:
             raise r.fail(
@@ -576,6 +569,13 @@ def _check_feasible(
                 f"(missing: {', '.join(missing)})",
                 "give robots the capability or drop it from the task",
             )
+    need = sum(t.min_robots for t in tasks if t.release_after is None)
+    if need > n:
+        raise r.fail(
+            ("tasks",),
+            f"the tasks released together need {need} robots but the scenario has {n}",
+            "add robots or lower the tasks' min_robots",
+        )
 
 
 def _failures(r: _Reader, spec: Any, n: int) -> tuple[Failure, ...]:

@@ -91,6 +91,7 @@ class Simulation:
         self._away = np.zeros((n, 2))
         self._routing = np.zeros(n, dtype=bool)
         self.formation_records: list[tuple[int, int, float, float]] = []
+        self.formations: list[dict[str, Any]] = []
         self.trace = Trace(n)
         self._refresh_tasks()
 
@@ -136,6 +137,13 @@ class Simulation:
         result = inst.plan(request, rng=self.planner_rng)
         self._cache[key] = result
         return result
+
+    def shared(self, key: Hashable, compute: Any) -> Any:
+        hit = self._cache.get(("shared", "", key))
+        if hit is None:
+            hit = compute()
+            self._cache[("shared", "", key)] = hit
+        return hit
 
     def clearance(self, k: int) -> tuple[float, np.ndarray]:
         return float(self._gap[k]), self._away[k]
@@ -243,6 +251,14 @@ class Simulation:
             planned = float(np.linalg.norm(start - w.goal[members], axis=1).sum())
             best = optimal_formation_distance(start, w.goal[members])
             self.formation_records.append((w.tick, tid, planned, best))
+            self.formations.append(
+                {
+                    "tick": w.tick,
+                    "task": tid,
+                    "members": (members + 1).tolist(),
+                    "goals": w.goal[members].tolist(),
+                }
+            )
 
     def run(self, *, progress: bool = False) -> RunResult:
         from .summary import summarise

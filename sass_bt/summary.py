@@ -94,6 +94,7 @@ def summarise(sim: Simulation, status: str) -> dict[str, Any]:
             "initial": w.initial_battery.tolist(),
             "final": w.battery.tolist(),
         },
+        "formations": sim.formations,
         "epochs": [{"tick": t, "reason": r} for t, r in sim.epoch_reasons],
         "deaths": [int(k + 1) for k in np.flatnonzero(~w.alive)],
         "trace_sha256": sim.trace.digest(),

@@ -14,6 +14,7 @@ from sass_bt import geometry
 from sass_bt.planning import Infeasible, RouteAgent, RoutingPlan, RoutingRequest
 
 RNG = np.random.default_rng(0)
+STOP_AND_GO = PriorityRouting(allow_detours=False, make_way=False)
 
 
 # --------------------------------------------------------------------------- helpers
@@ -152,6 +153,33 @@ def test_min_distance_crossing_paths_meet_at_the_middle():
     assert got == pytest.approx(0.0, abs=1e-12)
 
 
+def test_waypoint_is_the_goal_when_the_way_is_clear():
+    got = geometry.waypoint_around_discs((0, 0), (100, 0), [(50.0, 40.0)], [20.0], resolution=5)
+    np.testing.assert_array_equal(got, (100.0, 0.0))
+
+
+def test_waypoint_turns_a_wall_at_its_end():
+    # A wall of grown discs from y = -100 to y = 30 between start and goal: the shortest way
+    # passes below its lower end, so the waypoint is a visible point near that end.
+    wall = [(50.0, float(y)) for y in range(-100, 31, 10)]
+    start, goal = np.array((0.0, 0.0)), np.array((100.0, 0.0))
+    got = geometry.waypoint_around_discs(start, goal, wall, np.full(len(wall), 15.0), resolution=2)
+    assert got is not None
+    assert np.all(geometry.segment_distances(start, got, wall) >= 15.0)
+    assert 40.0 <= got[1] <= 55.0 and 30.0 <= got[0] <= 70.0
+
+
+def test_waypoint_is_none_for_a_goal_walled_in_or_covered():
+    ring = geometry.polygon_vertices((0.0, 0.0), 50.0, 16)
+    assert geometry.waypoint_around_discs((200, 0), (0, 0), ring, 15.0, resolution=2) is None
+    assert geometry.waypoint_around_discs((200, 0), (0, 0), [(5, 0)], 10.0, resolution=2) is None
+
+
+def test_segment_distances():
+    got = geometry.segment_distances((0, 0), [(10, 0), (0, 10)], [(5, 3), (-4, 3)])
+    np.testing.assert_allclose(got, [[3.0, 5.0], [5.0, 4.0]])
+
+
 def test_step_toward_never_overshoots():
     pos = np.array([(0.0, 0.0), (5.0, 5.0), (1.0, 1.0)])
     goals = np.array([(30.0, 40.0), (5.0, 5.0), (1.0, 4.0)])
@@ -262,7 +290,16 @@ def test_planner_declares_its_identity_and_parameters():
     assert PriorityRouting.ID == "priority-stop-go"
     assert PriorityRouting.KIND == "routing"
     names = [p.name for p in PriorityRouting.PARAMETERS]
-    assert names == ["detour_angles", "detour_slack", "allow_detours", "clearance"]
+    assert names == [
+        "detour_angles",
+        "detour_slack",
+        "allow_detours",
+        "clearance",
+        "geodesic",
+        "resolution",
+        "make_way",
+    ]
+    assert all(p.default == getattr(PriorityRouting(), p.name) for p in PriorityRouting.PARAMETERS)
     planner = PriorityRouting(detour_angles=[20, 40], clearance=0.0)
     assert planner.detour_angles == (20.0, 40.0)
     assert planner.allow_detours is True
@@ -297,7 +334,7 @@ def test_pure_stop_and_go_makes_the_lower_priority_wait():
         RouteAgent(1, (0.0, 0.0), (100.0, 0.0), 10.0, 10.0),
         RouteAgent(2, (25.0, 0.0), (-70.0, 0.0), 10.0, 10.0),
     )
-    plan = PriorityRouting(allow_detours=False).plan(RoutingRequest(agents), rng=RNG)
+    plan = STOP_AND_GO.plan(RoutingRequest(agents), rng=RNG)
     assert isinstance(plan, RoutingPlan)
     # Robot 1 cannot step into robot 2's current disc, robot 2 not into robot 1's: both wait.
     assert plan.steps == ((0.0, 0.0), (0.0, 0.0)) and plan.waits == 2
@@ -305,7 +342,7 @@ def test_pure_stop_and_go_makes_the_lower_priority_wait():
         RouteAgent(1, (0.0, 0.0), (-100.0, 0.0), 10.0, 10.0),
         RouteAgent(2, (25.0, 0.0), (-70.0, 0.0), 10.0, 10.0),
     )
-    plan = PriorityRouting(allow_detours=False).plan(RoutingRequest(agents), rng=RNG)
+    plan = STOP_AND_GO.plan(RoutingRequest(agents), rng=RNG)
     assert isinstance(plan, RoutingPlan)
     # Following: robot 1 leads, robot 2 may close up only as far as robot 1's new disc.
     assert plan.steps[0] == pytest.approx((-10.0, 0.0))
@@ -324,6 +361,36 @@ def test_routes_around_a_static_obstacle():
     mover = RouteAgent(1, (0.0, 0.0), (200.0, 0.0), 10.0, 10.0)
     ticks, _ = run((mover,), obstacles=((100.0, 0.0, 30.0),), ticks=60)
     assert ticks is not None and ticks <= 30
+
+
+@pytest.mark.parametrize(
+    ("gap", "start"), [(0, (130.0, 130.0)), (5, (-160.0, 0.0)), (10, (0.0, -170.0))]
+)
+def test_a_late_robot_circles_a_seated_formation_to_its_free_vertex(gap, start):
+    # 19 robots sit on a 20-gon of radius 100 (neighbours 31 apart, too tight to pass);
+    # the latecomer's vertex is on the far side. Steering by local detours alone it wedges
+    # itself into the pocket between two seated robots for ever; around them it arrives.
+    ring = geometry.polygon_vertices((0.0, 0.0), 100.0, 20)
+    seated = tuple((float(x), float(y), 10.0) for k, (x, y) in enumerate(ring) if k != gap)
+    latecomer = RouteAgent(1, start, tuple(ring[gap]), 10.0, 10.0)
+    ticks, _ = run((latecomer,), obstacles=seated, ticks=80)
+    assert ticks is not None and ticks <= 50
+    ticks, _ = run(
+        (latecomer,), obstacles=seated, ticks=80, planner=PriorityRouting(geodesic=False)
+    )
+    assert ticks is None
+
+
+def test_a_lower_robot_backs_out_of_a_corridor_for_a_higher_one():
+    walls = tuple((float(x), y, 10.0) for x in range(0, 101, 10) for y in (-21.0, 21.0))
+    agents = (
+        RouteAgent(1, (-20.0, 0.0), (130.0, 0.0), 10.0, 10.0),
+        RouteAgent(2, (60.0, 0.0), (-60.0, 0.0), 10.0, 10.0),
+    )
+    ticks, _ = run(agents, obstacles=walls, ticks=100)
+    assert ticks is not None and ticks <= 70
+    ticks, _ = run(agents, obstacles=walls, ticks=100, planner=PriorityRouting(make_way=False))
+    assert ticks is None  # head-on in a one-lane corridor: without making way, a deadlock
 
 
 def test_a_lower_agent_moves_when_the_head_is_boxed_in():

@@ -91,6 +91,18 @@ class ExecuteSelection(SassBehaviour):
 # ---------------------------------------------------------------------------- formation
 
 
+def formation_radius(radius: float, n: int, robot_radius: float, gap: float = 1.0) -> float:
+    """The task's formation radius, widened when ``n`` discs would not fit on it.
+
+    Neighbouring vertices must be at least ``(2 + gap)`` robot radii apart so that a robot
+    can still slip into its vertex between two seated neighbours.
+    """
+    if n < 2:
+        return radius
+    spacing = (2.0 + gap) * robot_radius
+    return max(radius, spacing / (2.0 * float(np.sin(np.pi / n))))
+
+
 def _task(tasks: tuple[TaskInfo, ...], tid: int) -> TaskInfo | None:
     for t in tasks:
         if t.id == tid:
@@ -123,7 +135,8 @@ class PlanFormation(SassBehaviour):
         if task is None:
             return S.FAILURE
         robots = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
-        verts = geometry.polygon_vertices(task.center, task.radius, len(robots))
+        radius = formation_radius(task.radius, len(robots), max(r.radius for r in robots))
+        verts = geometry.polygon_vertices(task.center, radius, len(robots))
         request = FormationRequest(
             task=task,
             robots=robots,
@@ -157,7 +170,8 @@ class ExecuteFormation(SassBehaviour):
             return S.RUNNING
         assert isinstance(plan, FormationPlan)
         queue = self.get_input("queue")
-        verts = geometry.polygon_vertices(task.center, task.radius, len(queue))
+        radius = formation_radius(task.radius, len(queue), io.radius)
+        verts = geometry.polygon_vertices(task.center, radius, len(queue))
         v = plan.assignment[queue.index(io.id)]
         goal = (float(verts[v][0]), float(verts[v][1]))
         io.report("contested.formation", key=(io.epoch(), task.id), count=plan.conflicts)
@@ -221,10 +235,11 @@ def _reach(io_radius: float, io_step: float) -> float:
 
 
 class CommunicateRoute(SassBehaviour):
-    """Communicate: share the proposal with nearby robots, find potential collisions, share
-    those by DCM and merge them into conflict sets by Union-Find (Alg. 2, routing)."""
+    """Communicate: share route proposals by DCM with the robots within collision reach, find
+    the potential collisions among them and merge those into conflict sets by Union-Find
+    (Alg. 2, routing). Robots that hold the same proposals find the same sets."""
 
-    DESCRIPTION = "Shares route proposals, detects potential collisions, builds conflict sets."
+    DESCRIPTION = "Shares route proposals by DCM, detects potential collisions, builds sets."
     INPUT_PORTS = {"proposal": Port(tuple, description="this robot's proposal")}
     OUTPUT_PORTS = {
         "conflict_set": Port(tuple, description="proposals of this robot's conflict set"),
@@ -232,85 +247,63 @@ class CommunicateRoute(SassBehaviour):
     }
 
     def initialise(self) -> None:
-        self._phase = 0
-        self._near: tuple = ()
+        self._posted = False
 
     def update(self) -> S:
         io = self.io
         mine = self.get_input("proposal")
         reach = _reach(io.radius, io.step_length)
-        if self._phase == 0:
-            io.post("route", mine, reach=reach, hops=1)
-            self._phase = 1
+        if not self._posted:
+            io.post("route", mine, reach=reach)
+            self._posted = True
             return S.RUNNING
-        if self._phase == 1:
-            got = io.take("route")
-            if got is None:
-                io.post("route", mine, reach=reach, hops=1)
-                return S.RUNNING
-            near = tuple(v for _, v in got.items[1:])
-            self._near = near
-            found = self._edges(mine, near)
-            if not found:
-                self._set_output("conflict_set", (mine,))
-                self._set_output("others", near)
-                return S.SUCCESS
-            for edge in found:
-                io.report("pairs.routing", key=edge)
-            self._edge_datum = (
-                tuple(found),
-                (mine, *[p for p in near if p[0].id in {e for ed in found for e in ed}]),
-            )
-            io.post("route-edges", self._edge_datum, reach=reach)
-            self._phase = 2
-            return S.RUNNING
-        got = io.take("route-edges")
+        got = io.take("route")
         if got is None:
-            io.post("route-edges", self._edge_datum, reach=reach)
+            io.post("route", mine, reach=reach)
             return S.RUNNING
-        edges: set[tuple[int, int]] = set()
-        props: dict[int, tuple] = {}
-        for _, (es, ps) in got.items:
-            edges.update(es)
-            for p in ps:
-                props[p[0].id] = p
-        members = _component(io.id, edges)
-        cset = tuple(props[m] for m in sorted(members) if m in props)
-        self._set_output("conflict_set", cset)
-        self._set_output("others", tuple(p for p in self._near if p[0].id not in members))
+        known = tuple(sorted((v for _, v in got.items), key=lambda p: p[0].id))
+        sets = io.shared(("conflict-sets", known), lambda: _conflict_sets(known))
+        mine_set = next((cs for cs in sets if io.id in cs), (io.id,))
+        by_id = {p[0].id: p for p in known}
+        if len(mine_set) > 1:
+            members = set(mine_set)
+            for a, b in io.shared(("conflict-pairs", known), lambda: _pairs(known)):
+                if a in members:
+                    io.report("pairs.routing", key=(a, b))
+        self._set_output("conflict_set", tuple(by_id[m] for m in mine_set))
+        x, y = mine[1]
+        near = 2.0 * reach
+        self._set_output(
+            "others",
+            tuple(
+                p
+                for p in known
+                if p[0].id not in mine_set and abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near
+            ),
+        )
         return S.SUCCESS
 
-    @staticmethod
-    def _edges(mine: tuple, near: tuple) -> list[tuple[int, int]]:
-        if not near:
-            return []
-        me: RobotInfo = mine[0]
-        pos = np.array([p[1] for p in near])
-        step = np.array([p[2] for p in near])
-        rad = np.array([p[0].radius for p in near])
-        d = geometry.min_distance_during_motion(
-            np.broadcast_to(np.asarray(mine[1]), pos.shape),
-            np.broadcast_to(np.asarray(mine[2]), step.shape),
-            pos,
-            step,
-        )
-        hit = np.flatnonzero(np.asarray(d) < rad + me.radius + 1e-6)
-        out: list[tuple[int, int]] = []
-        for h in hit.tolist():
-            a, b = sorted((me.id, near[h][0].id))
-            out.append((a, b))
-        return out
+
+def _pairs(known: tuple) -> list[tuple[int, int]]:
+    if len(known) < 2:
+        return []
+    pos = np.array([p[1] for p in known])
+    step = np.array([p[2] for p in known])
+    rad = np.array([p[0].radius for p in known])
+    pairs = geometry.potential_conflicts(pos, step, rad, margin=1e-6)
+    ids = [p[0].id for p in known]
+    return [(ids[a], ids[b]) for a, b in pairs.tolist()]
 
 
-def _component(start: int, edges: set[tuple[int, int]]) -> set[int]:
-    """This robot's conflict set: Union-Find over every potential collision it knows of."""
-    nodes = sorted({x for e in edges for x in e} | {start})
-    index = {x: i for i, x in enumerate(nodes)}
-    uf = geometry.UnionFind(len(nodes))
-    for a, b in sorted(edges):
-        uf.union(index[a], index[b])
-    root = uf.find(index[start])
-    return {x for x in nodes if uf.find(index[x]) == root}
+def _conflict_sets(known: tuple) -> tuple[tuple[int, ...], ...]:
+    """Union-Find over every potential collision among the known proposals."""
+    pairs = _pairs(known)
+    if not pairs:
+        return ()
+    ids = sorted({x for e in pairs for x in e})
+    index = {x: i for i, x in enumerate(ids)}
+    sets = geometry.conflict_sets(len(ids), [(index[a], index[b]) for a, b in pairs])
+    return tuple(tuple(ids[i] for i in cs.tolist()) for cs in sets)
 
 
 class NegotiateRoute(SassBehaviour):
@@ -357,6 +350,33 @@ class NegotiateRoute(SassBehaviour):
         return S.SUCCESS
 
 
+def _straight_is_free(mine: tuple, others: tuple, obstacles: tuple) -> bool:
+    """True if the straight step keeps clear of every static disc and every nearby move."""
+    me: RobotInfo = mine[0]
+    p0 = np.asarray(mine[1], dtype=float)
+    d0 = np.asarray(mine[2], dtype=float)
+    if obstacles:
+        obs = np.asarray(obstacles, dtype=float)
+        gap = geometry.min_distance_during_motion(
+            np.broadcast_to(p0, (len(obs), 2)),
+            np.broadcast_to(d0, (len(obs), 2)),
+            obs[:, :2],
+            np.zeros((len(obs), 2)),
+        )
+        if np.any(np.asarray(gap) < obs[:, 2] + me.radius + 1e-6):
+            return False
+    if others:
+        pos = np.array([p[1] for p in others])
+        step = np.array([p[2] for p in others])
+        rad = np.array([p[0].radius for p in others])
+        gap = geometry.min_distance_during_motion(
+            np.broadcast_to(p0, pos.shape), np.broadcast_to(d0, pos.shape), pos, step
+        )
+        if np.any(np.asarray(gap) < rad + me.radius + 1e-6):
+            return False
+    return True
+
+
 class ExecuteRoute(SassBehaviour):
     """Execute: move or stop as the routing planner decides for the agreed queue."""
 
@@ -372,6 +392,11 @@ class ExecuteRoute(SassBehaviour):
     def update(self) -> S:
         io = self.io
         cset = self.get_input("conflict_set")
+        others = self.get_input("others")
+        obstacles = io.static_neighbours(_reach(io.radius, io.step_length) * 2)
+        if len(cset) <= 1 and _straight_is_free(cset[0], others, obstacles):
+            io.command(cset[0][2])
+            return S.SUCCESS
         by_id = {p[0].id: p for p in cset}
         queue = self.get_input("queue") if len(cset) > 1 else (io.id,)
         agents = tuple(
@@ -384,13 +409,8 @@ class ExecuteRoute(SassBehaviour):
             )
             for i in queue
         )
-        moving = tuple(
-            (p[1][0], p[1][1], p[2][0], p[2][1], p[0].radius) for p in self.get_input("others")
-        )
-        reach = _reach(io.radius, io.step_length) * 2
-        request = RoutingRequest(
-            agents=agents, obstacles=io.static_neighbours(reach), moving=moving
-        )
+        moving = tuple((p[1][0], p[1][1], p[2][0], p[2][1], p[0].radius) for p in others)
+        request = RoutingRequest(agents=agents, obstacles=obstacles, moving=moving)
         plan = io.plan("routing", request, self.get_input("planner"))
         if isinstance(plan, Infeasible):
             io.report("infeasible.routing", key=plan.reason)

@@ -1,31 +1,72 @@
 """Load a YAML tree file, validate it completely, and build py_trees trees from it.
 
 Every error is found at load time, never at the first tick, and names the file, the line
-and the node path. See ``docs/trees.md`` for the format.
+and the node path (``Tree/root/child``). :func:`check_tree_file` collects every error of a
+file; :func:`load_tree_file` raises the first. See ``docs/trees.md`` for the format.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import inspect
 import re
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
 import py_trees
+import yaml
 from py_trees.ports import CONST_PREFIX, DOT_REPLACEMENT, PortInformation, PortsMixin
 
-from ..errors import TreeError, did_you_mean
+from ..errors import SassError, TreeError, did_you_mean
 from ..yamlio import Located, line_of, load_yaml
 
 FORMAT_VERSION = 1
+DIRECTIONS = ("in", "out", "inout")
+TREE_PATH = "sass_tree_path"
+"""Attribute that :func:`build_tree` sets on every py_trees node: its stable instance path."""
+
 _REF = re.compile(r"^\{([A-Za-z_][A-Za-z0-9_/]*)\}$")
-_NODE_FIELDS = {"type", "name", "ports", "params", "children", "tree", "remap", "description"}
+_TREE_PORT = re.compile(r"^(in|out|inout):\s*(.*)$", re.DOTALL)
+_DOC_FIELDS = ("format", "main", "description", "trees")
+_TREE_FIELDS = ("root", "ports", "description")
+_NODE_FIELDS = ("type", "name", "description", "ports", "params", "children")
+_SUBTREE_FIELDS = ("type", "name", "description", "tree", "remap")
+_LITERAL_TYPES = (bool, int, float, str)
+
+CONTROL_PARAMS: dict[str, dict[str, type]] = {
+    "Sequence": {"memory": bool},
+    "Selector": {"memory": bool},
+    "Parallel": {"policy": str, "synchronise": bool},
+    "Retry": {"num_failures": int},
+    "Repeat": {"num_success": int},
+}
+"""Parameters of py_trees' own composites and decorators (they have no ports)."""
+
+REQUIRED_PARAMS: dict[str, tuple[str, ...]] = {
+    "Sequence": ("memory",),
+    "Selector": ("memory",),
+    "Retry": ("num_failures",),
+    "Repeat": ("num_success",),
+}
+PARALLEL_POLICIES = ("SuccessOnAll", "SuccessOnOne")
+
+PLANNER_KINDS: dict[str, str] = {
+    "PlanSelection": "selection",
+    "PlanFormation": "formation",
+    "ExecuteRoute": "routing",
+}
+"""Planner kind of the ``planner`` port of node types that do not say it (``PLANNER_KIND``)."""
+
+
+# ------------------------------------------------------------------------------ node types
 
 
 def node_types() -> dict[str, type]:
     """Every node type a tree may name: ports-enabled classes and py_trees control nodes."""
     from .. import behaviours
+    from ..behaviours import local  # noqa: F401  (registers its node types)
 
     table: dict[str, type] = dict(behaviours.CONTROL_NODES)
     for tag, cls in py_trees.ports.get_ports_registry().items():
@@ -34,12 +75,43 @@ def node_types() -> dict[str, type]:
     return table
 
 
+def is_ports_class(cls: Any) -> bool:
+    return isinstance(cls, type) and issubclass(cls, PortsMixin)
+
+
+def is_composite(cls: Any) -> bool:
+    return isinstance(cls, type) and issubclass(cls, py_trees.composites.Composite)
+
+
+def is_decorator(cls: Any) -> bool:
+    return isinstance(cls, type) and issubclass(cls, py_trees.decorators.Decorator)
+
+
+def planner_kind(type_name: str, cls: Any) -> str | None:
+    """The planner kind a node's ``planner`` port selects from, if it has one."""
+    kind = getattr(cls, "PLANNER_KIND", None) or PLANNER_KINDS.get(type_name)
+    return str(kind) if kind else None
+
+
 def is_reference(value: Any) -> bool:
     return isinstance(value, str) and _REF.match(value) is not None
 
 
+def reference_key(value: str) -> str:
+    """``"{needs/safety}"`` -> ``"needs/safety"``."""
+    m = _REF.match(value)
+    if m is None:
+        raise ValueError(f"{value!r} is not a blackboard reference")
+    return m.group(1)
+
+
+# ------------------------------------------------------------------------------ documents
+
+
 @dataclasses.dataclass(frozen=True)
 class NodeSpec:
+    """One node of a tree file, validated. ``line`` is the line of its ``type:``."""
+
     type: str
     name: str
     path: str
@@ -48,7 +120,17 @@ class NodeSpec:
     params: dict[str, Any] = dataclasses.field(default_factory=dict)
     children: tuple[NodeSpec, ...] = ()
     tree: str | None = None
-    remap: dict[str, str] = dataclasses.field(default_factory=dict)
+    remap: dict[str, Any] = dataclasses.field(default_factory=dict)
+    description: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
+class TreePort:
+    """A port a tree declares for the SubTree nodes that use it."""
+
+    name: str
+    direction: str
+    description: str
 
 
 @dataclasses.dataclass(frozen=True)
@@ -57,266 +139,523 @@ class TreeDocument:
     main: str
     trees: dict[str, NodeSpec]
     ports: dict[str, dict[str, str]]
+    """Per tree, each declared port as written: ``"in: robot datum"``."""
+    description: str = ""
+    tree_descriptions: dict[str, str] = dataclasses.field(default_factory=dict)
+
+    def tree_ports(self, tree: str) -> dict[str, TreePort]:
+        out: dict[str, TreePort] = {}
+        for name, text in self.ports.get(tree, {}).items():
+            m = _TREE_PORT.match(text)
+            direction, description = (m.group(1), m.group(2).strip()) if m else ("in", text)
+            out[name] = TreePort(name, direction, description)
+        return out
 
 
-_CONTROL_PARAMS: dict[str, dict[str, type]] = {
-    "Sequence": {"memory": bool},
-    "Selector": {"memory": bool},
-    "Parallel": {"policy": str, "synchronise": bool},
-    "Retry": {"num_failures": int},
-    "Repeat": {"num_success": int},
-}
-_DECORATORS = {
-    "Retry",
-    "Repeat",
-    "Inverter",
-    "SuccessIsRunning",
-    "FailureIsSuccess",
-    "FailureIsRunning",
-    "RunningIsFailure",
-    "RestartOnChange",
-}
+# ------------------------------------------------------------------------------ errors
 
 
-class _Fail:
-    """Builds a :class:`TreeError` that names file, line and node path."""
+class _Checker:
+    """Collects :class:`TreeError` s that name file, line and node path."""
 
     def __init__(self, path: str, lines: Located) -> None:
         self.path = path
         self.lines = lines
+        self.errors: list[TreeError] = []
 
     def line(self, where: tuple[str | int, ...]) -> int | None:
         return line_of(self.lines, where)
 
-    def __call__(
-        self, where: tuple[str | int, ...], place: str | None, problem: str, fix: str | None = None
-    ) -> TreeError:
-        return TreeError(problem, file=self.path, line=self.line(where), place=place, fix=fix)
+    def node_line(self, where: tuple[str | int, ...]) -> int | None:
+        """A node's own line: that of its ``type:`` key, else where its mapping starts."""
+        for key in ("type", "name"):
+            if (*where, key) in self.lines:
+                return self.lines[(*where, key)]
+        return self.line(where)
+
+    def error(
+        self,
+        where: tuple[str | int, ...] | None,
+        place: str | None,
+        problem: str,
+        fix: str | None = None,
+        *,
+        line: int | None = None,
+    ) -> None:
+        if line is None and where is not None:
+            line = self.line(where)
+        self.errors.append(TreeError(problem, file=self.path, line=line, place=place, fix=fix))
+
+
+def suggest(name: str, known: Iterable[str], *, catalogue: str | None = None) -> str:
+    """A did-you-mean; lists the known names when they are few, else points at a catalogue."""
+    known = sorted(set(known))
+    if catalogue is None or len(known) <= 12:
+        return did_you_mean(name, known)
+    import difflib
+
+    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
+    head = f"did you mean '{close[0]}'? " if close else ""
+    return f"{head}see '{catalogue}' for the known ones"
+
+
+# ------------------------------------------------------------------------------ loading
 
 
 def load_tree_file(path: str | Path) -> TreeDocument:
     """Parse and validate a tree file; raise :class:`TreeError` on the first problem."""
-    from ..errors import SassError
+    doc, errors = check_tree_file(path)
+    if errors:
+        raise errors[0]
+    assert doc is not None
+    return doc
 
+
+def check_tree_file(path: str | Path) -> tuple[TreeDocument | None, list[TreeError]]:
+    """Parse and validate a tree file; return the document (if valid) and every error."""
     try:
         data, lines = load_yaml(path)
     except SassError as exc:
-        raise TreeError(exc.problem, file=exc.file, line=exc.line, fix=exc.fix) from None
-    return parse_tree_document(data, lines=lines, path=str(path))
+        place = None
+        if exc.line is not None:
+            try:
+                place = _place_at_line(Path(path).read_text(encoding="utf-8"), exc.line)
+            except OSError:
+                place = None
+        return None, [
+            TreeError(
+                exc.problem, file=exc.file or str(path), line=exc.line, place=place, fix=exc.fix
+            )
+        ]
+    return check_tree_document(data, lines=lines, path=str(path))
 
 
 def parse_tree_document(data: Any, *, lines: Located, path: str) -> TreeDocument:
-    fail = _Fail(path, lines)
+    """Validate already-parsed data (YAML or converted XML); raise the first error."""
+    doc, errors = check_tree_document(data, lines=lines, path=path)
+    if errors:
+        raise errors[0]
+    assert doc is not None
+    return doc
 
+
+def check_tree_document(
+    data: Any, *, lines: Located, path: str
+) -> tuple[TreeDocument | None, list[TreeError]]:
+    chk = _Checker(path, lines)
+    doc = _parse_document(data, chk)
+    errors = sorted(chk.errors, key=lambda e: e.line or 0)
+    return (doc if not errors else None), errors
+
+
+def _parse_document(data: Any, chk: _Checker) -> TreeDocument | None:
     if not isinstance(data, dict):
-        raise fail(
+        chk.error(
             (),
             None,
             "a tree file is a mapping with 'format', 'main' and 'trees'",
             "see trees/sass.yaml",
         )
+        return None
     for key in data:
-        if key not in {"format", "main", "trees", "description"}:
-            raise fail(
-                (key,),
-                None,
-                f"unknown field '{key}'",
-                did_you_mean(str(key), ["format", "main", "trees", "description"]),
-            )
-    if data.get("format") != FORMAT_VERSION:
-        raise fail(
+        if key not in _DOC_FIELDS:
+            chk.error((key,), None, f"unknown field '{key}'", did_you_mean(str(key), _DOC_FIELDS))
+    if "format" not in data:
+        chk.error((), None, "missing 'format'", f"start the file with 'format: {FORMAT_VERSION}'")
+    elif data["format"] != FORMAT_VERSION:
+        chk.error(
             ("format",),
             None,
-            f"format {data.get('format')!r} is not supported",
+            f"format {data['format']!r} is not supported",
             f"write 'format: {FORMAT_VERSION}'",
         )
     trees_raw = data.get("trees")
     if not isinstance(trees_raw, dict) or not trees_raw:
-        raise fail(("trees",), None, "no trees", "add 'trees:' with at least one named tree")
+        chk.error(("trees",), None, "no trees", "add 'trees:' with at least one named tree")
+        return None
     main = data.get("main", next(iter(trees_raw)))
     if main not in trees_raw:
-        raise fail(
+        chk.error(
             ("main",),
             None,
             f"main tree '{main}' is not defined",
-            did_you_mean(str(main), trees_raw),
+            did_you_mean(str(main), [str(t) for t in trees_raw]),
         )
-    types = node_types()
-    trees: dict[str, NodeSpec] = {}
-    ports: dict[str, dict[str, str]] = {}
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        chk.error(("description",), None, "description must be text")
+        description = ""
+
+    # Pass 1: every tree's declared ports, so SubTree remaps can be checked in pass 2.
+    declared: dict[str, dict[str, str]] = {}
+    descriptions: dict[str, str] = {}
+    bodies: dict[str, dict[str, Any]] = {}
     for tname, body in trees_raw.items():
         where: tuple[str | int, ...] = ("trees", tname)
+        tname = str(tname)
+        if "/" in tname or not tname:
+            chk.error(where, tname, f"tree name {tname!r} may not be empty or contain '/'")
         if not isinstance(body, dict) or "root" not in body:
-            raise fail(where, tname, "a tree needs a 'root' node", "add 'root: {type: ...}'")
-        extra = set(body) - {"root", "ports", "description"}
-        if extra:
-            key = sorted(extra)[0]
-            raise fail(
-                (*where, key),
-                tname,
-                f"unknown field '{key}'",
-                did_you_mean(key, ["root", "ports", "description"]),
-            )
+            chk.error(where, tname, "a tree needs a 'root' node", "add 'root: {type: ...}'")
+            continue
+        for key in body:
+            if key not in _TREE_FIELDS:
+                chk.error(
+                    (*where, key),
+                    tname,
+                    f"unknown field '{key}'",
+                    did_you_mean(str(key), _TREE_FIELDS),
+                )
         tports = body.get("ports") or {}
         if not isinstance(tports, dict):
-            raise fail((*where, "ports"), tname, "ports must map names to descriptions")
-        ports[tname] = {str(k): str(v) for k, v in tports.items()}
-        trees[tname] = _parse_node(body["root"], (*where, "root"), tname, types, fail)
-    doc = TreeDocument(path=path, main=main, trees=trees, ports=ports)
-    _check_subtrees(doc, fail)
+            chk.error((*where, "ports"), tname, "a tree's ports map names to 'in: description'")
+            tports = {}
+        ports: dict[str, str] = {}
+        for pname, text in tports.items():
+            if not isinstance(text, str) or not _TREE_PORT.match(text):
+                chk.error(
+                    (*where, "ports", pname),
+                    tname,
+                    f"tree port '{pname}' must be written 'in: ...', 'out: ...' or 'inout: ...'",
+                    f"e.g. '{pname}: \"in: what it carries\"'",
+                )
+                continue
+            ports[str(pname)] = text
+        declared[tname] = ports
+        tdesc = body.get("description", "")
+        descriptions[tname] = tdesc if isinstance(tdesc, str) else ""
+        bodies[tname] = body
+
+    # Pass 2: the nodes.
+    ctx = _Context(chk=chk, types=node_types(), declared=declared, known_trees=set(trees_raw))
+    trees: dict[str, NodeSpec] = {}
+    for tname, body in bodies.items():
+        spec = ctx.parse_node(body["root"], ("trees", tname, "root"), tname)
+        if spec is not None:
+            trees[tname] = spec
+    doc = TreeDocument(
+        path=chk.path,
+        main=str(main),
+        trees=trees,
+        ports=declared,
+        description=description,
+        tree_descriptions={k: v for k, v in descriptions.items() if v},
+    )
+    _check_recursion(doc, chk)
     return doc
 
 
-def _parse_node(
-    raw: Any, where: tuple[str | int, ...], parent: str, types: dict[str, type], fail: Any
-) -> NodeSpec:
-    if not isinstance(raw, dict):
-        raise fail(
-            where,
-            parent,
-            f"a node is a mapping, got {raw!r}",
-            "write '{type: Sequence, children: [...]}'",
-        )
-    for key in raw:
-        if key not in _NODE_FIELDS:
-            raise fail(
-                (*where, key),
+@dataclasses.dataclass
+class _Context:
+    chk: _Checker
+    types: dict[str, type]
+    declared: dict[str, dict[str, str]]
+    known_trees: set[str]
+    planners: dict[str, set[str]] = dataclasses.field(default_factory=dict)
+
+    def parse_node(self, raw: Any, where: tuple[str | int, ...], parent: str) -> NodeSpec | None:
+        chk = self.chk
+        if not isinstance(raw, dict):
+            chk.error(
+                where,
                 parent,
-                f"unknown field '{key}'",
-                did_you_mean(str(key), _NODE_FIELDS),
+                f"a node is a mapping, got {raw!r}",
+                "write '{type: Sequence, name: ..., params: {memory: true}, children: [...]}'",
             )
-    ntype = raw.get("type")
-    if not isinstance(ntype, str):
-        raise fail(where, parent, "node without a 'type'", "add 'type: <NodeType>'")
-    name = str(raw.get("name", ntype))
-    path = f"{parent}/{name}"
-    line = fail.line(where)
-    if ntype == "SubTree":
+            return None
+        ntype = raw.get("type")
+        if not isinstance(ntype, str):
+            chk.error(where, parent, "node without a 'type'", "add 'type: <NodeType>'")
+            return None
+        raw_name = raw.get("name", ntype)
+        name = str(raw_name)
+        path = f"{parent}/{name}"
+        line = chk.node_line(where)
+        if not isinstance(raw_name, (str, int)) or not name or "/" in name:
+            chk.error((*where, "name"), path, f"node name {raw_name!r} must be text without '/'")
+        description = raw.get("description", "")
+        if not isinstance(description, str):
+            chk.error((*where, "description"), path, "description must be text")
+            description = ""
+        fields = _SUBTREE_FIELDS if ntype == "SubTree" else _NODE_FIELDS
+        for key in raw:
+            if key not in fields:
+                fix = did_you_mean(str(key), fields)
+                if key in ("tree", "remap"):
+                    fix = "'tree' and 'remap' belong to SubTree nodes"
+                elif key in ("ports", "params", "children") and ntype == "SubTree":
+                    fix = "a SubTree takes 'tree' and 'remap: {subtree_port: \"{key}\"}'"
+                chk.error((*where, key), path, f"unknown field '{key}'", fix)
+        if ntype == "SubTree":
+            return self._subtree(raw, where, name, path, line, description)
+        return self._node(raw, where, ntype, name, path, line, description)
+
+    # ----------------------------------------------------------------------- SubTree
+
+    def _subtree(
+        self,
+        raw: dict[str, Any],
+        where: tuple[str | int, ...],
+        name: str,
+        path: str,
+        line: int | None,
+        description: str,
+    ) -> NodeSpec:
+        chk = self.chk
         tree = raw.get("tree")
         if not isinstance(tree, str):
-            raise fail(where, path, "a SubTree needs 'tree: <TreeName>'")
+            chk.error(where, path, "a SubTree needs 'tree: <TreeName>'", line=line)
+            tree = ""
+        elif tree not in self.known_trees:
+            chk.error(
+                (*where, "tree"),
+                path,
+                f"unknown subtree '{tree}'",
+                did_you_mean(tree, [str(t) for t in self.known_trees]),
+            )
         remap = raw.get("remap") or {}
         if not isinstance(remap, dict):
-            raise fail((*where, "remap"), path, "remap maps subtree keys to '{parent_key}'")
-        for k, v in remap.items():
-            if not is_reference(v) and not isinstance(v, (int, float, bool, str)):
-                raise fail(
-                    (*where, "remap", k),
+            chk.error((*where, "remap"), path, "remap maps subtree ports to '{parent_key}'")
+            remap = {}
+        declared = self.declared.get(tree, {})
+        for key, value in remap.items():
+            if not is_reference(value) and not isinstance(value, _LITERAL_TYPES):
+                chk.error(
+                    (*where, "remap", key),
                     path,
-                    f"remap value {v!r} is not a key or a literal",
-                    "write '{key}' or a number/string",
+                    f"remap value {value!r} of '{key}' is neither a key nor a literal",
+                    "write '{key}' or a number, a boolean or a string",
+                )
+            if declared and key not in declared:
+                chk.error(
+                    (*where, "remap", key),
+                    path,
+                    f"subtree '{tree}' has no port '{key}'",
+                    did_you_mean(str(key), declared),
+                )
+        for pname, text in declared.items():
+            if text.startswith("in") and not text.startswith("inout") and pname not in remap:
+                chk.error(
+                    (*where, "remap") if "remap" in raw else where,
+                    path,
+                    f"input port '{pname}' of subtree '{tree}' is not remapped",
+                    f"add '{pname}: \"{{{pname}}}\"' to remap ({text})",
+                    line=None if "remap" in raw else line,
                 )
         return NodeSpec(
-            type=ntype,
+            type="SubTree",
             name=name,
             path=path,
             line=line,
             tree=tree,
             remap={str(k): v for k, v in remap.items()},
+            description=description,
         )
-    if ntype not in types:
-        raise fail(
-            (*where, "type"),
-            path,
-            f"unknown node type '{ntype}'",
-            did_you_mean(ntype, [*types, "SubTree"]),
-        )
-    cls = types[ntype]
-    ports = raw.get("ports") or {}
-    params = raw.get("params") or {}
-    if not isinstance(ports, dict):
-        raise fail((*where, "ports"), path, "ports must be a mapping")
-    if not isinstance(params, dict):
-        raise fail((*where, "params"), path, "params must be a mapping")
-    if isinstance(cls, type) and issubclass(cls, PortsMixin):
-        declared: dict[str, PortInformation] = {**cls.INPUT_PORTS, **cls.OUTPUT_PORTS}
-        for port, value in ports.items():
-            if port not in declared:
-                raise fail(
-                    (*where, "ports", port),
+
+    # ----------------------------------------------------------------------- nodes
+
+    def _node(
+        self,
+        raw: dict[str, Any],
+        where: tuple[str | int, ...],
+        ntype: str,
+        name: str,
+        path: str,
+        line: int | None,
+        description: str,
+    ) -> NodeSpec:
+        chk = self.chk
+        cls = self.types.get(ntype)
+        if cls is None:
+            chk.error(
+                (*where, "type"),
+                path,
+                f"unknown node type '{ntype}'",
+                suggest(ntype, [*self.types, "SubTree"], catalogue="sass nodes"),
+            )
+        ports = raw.get("ports") or {}
+        params = raw.get("params") or {}
+        if not isinstance(ports, dict):
+            chk.error((*where, "ports"), path, "ports must be a mapping")
+            ports = {}
+        if not isinstance(params, dict):
+            chk.error((*where, "params"), path, "params must be a mapping")
+            params = {}
+        if cls is not None:
+            if is_ports_class(cls):
+                self._check_ports(cls, ntype, ports, where, path, line)
+            elif ports:
+                chk.error(
+                    (*where, "ports"),
                     path,
-                    f"unknown port '{port}'",
-                    did_you_mean(str(port), declared),
+                    f"'{ntype}' has no ports",
+                    "its settings go in 'params'" if ntype in CONTROL_PARAMS else None,
                 )
-            if port in cls.OUTPUT_PORTS and not is_reference(value):
-                raise fail(
-                    (*where, "ports", port),
-                    path,
-                    f"output port '{port}' must name a blackboard key, got {value!r}",
-                    "write '{key}'",
+            self._check_params(ntype, params, where, path, line)
+
+        raw_children = raw.get("children") or []
+        if not isinstance(raw_children, list):
+            chk.error((*where, "children"), path, "children must be a list")
+            raw_children = []
+        children: list[NodeSpec] = []
+        seen: dict[str, int | None] = {}
+        for i, c in enumerate(raw_children):
+            child = self.parse_node(c, (*where, "children", i), path)
+            if child is None:
+                continue
+            if child.name in seen:
+                first = seen[child.name]
+                chk.error(
+                    None,
+                    child.path,
+                    f"duplicate sibling name '{child.name}'",
+                    f"rename one: the first '{child.name}' is at line {first}",
+                    line=child.line,
                 )
-            if not is_reference(value):
-                _check_literal(value, declared[port], (*where, "ports", port), path, fail)
-        for port, info in cls.INPUT_PORTS.items():
-            if info.required and not info.has_default and port not in ports:
-                raise fail(
+            else:
+                seen[child.name] = child.line
+            children.append(child)
+
+        if cls is not None:
+            if is_decorator(cls) and len(raw_children) != 1:
+                chk.error(
                     where,
                     path,
-                    f"missing required port '{port}'",
-                    f"add 'ports: {{{port}: \"{{key}}\"}}' ({info.description})",
+                    f"decorator '{ntype}' takes exactly one child, has {len(raw_children)}",
+                    line=line,
                 )
-    elif ports:
-        raise fail((*where, "ports"), path, f"'{ntype}' has no ports")
-    allowed = _CONTROL_PARAMS.get(ntype, {})
-    if not allowed and not (isinstance(cls, type) and issubclass(cls, PortsMixin)):
-        allowed = {}
-    for key, value in params.items():
-        if key not in allowed:
-            raise fail(
-                (*where, "params", key),
-                path,
-                f"unknown parameter '{key}'",
-                did_you_mean(str(key), allowed) if allowed else f"'{ntype}' takes none",
-            )
-        if not isinstance(value, allowed[key]) or (allowed[key] is int and isinstance(value, bool)):
-            raise fail(
-                (*where, "params", key),
-                path,
-                f"parameter '{key}' must be {allowed[key].__name__}, got {value!r}",
-            )
-    raw_children = raw.get("children") or []
-    if not isinstance(raw_children, list):
-        raise fail((*where, "children"), path, "children must be a list")
-    children = tuple(
-        _parse_node(c, (*where, "children", i), path, types, fail)
-        for i, c in enumerate(raw_children)
-    )
-    is_composite = isinstance(cls, type) and issubclass(cls, py_trees.composites.Composite)
-    if ntype in _DECORATORS and len(children) != 1:
-        raise fail(where, path, f"decorator '{ntype}' takes exactly one child, has {len(children)}")
-    if not is_composite and ntype not in _DECORATORS and children:
-        raise fail((*where, "children"), path, f"'{ntype}' is a leaf and takes no children")
-    if is_composite and not children:
-        raise fail(where, path, f"composite '{ntype}' has no children", "add 'children:'")
-    if ntype == "Retry" and "num_failures" not in params:
-        raise fail(where, path, "Retry needs 'params: {num_failures: N}'")
-    if ntype == "Repeat" and "num_success" not in params:
-        raise fail(where, path, "Repeat needs 'params: {num_success: N}'")
-    names = [c.name for c in children]
-    dup = {n for n in names if names.count(n) > 1}
-    if dup:
-        raise fail(
-            (*where, "children"),
-            path,
-            f"two children named '{sorted(dup)[0]}'",
-            "give siblings distinct names",
+            elif is_composite(cls) and not raw_children:
+                chk.error(
+                    where,
+                    path,
+                    f"composite '{ntype}' has no children",
+                    "add 'children:'",
+                    line=line,
+                )
+            elif not is_composite(cls) and not is_decorator(cls) and raw_children:
+                chk.error((*where, "children"), path, f"'{ntype}' is a leaf and takes no children")
+        return NodeSpec(
+            type=ntype,
+            name=name,
+            path=path,
+            line=line,
+            ports=dict(ports),
+            params=dict(params),
+            children=tuple(children),
+            description=description,
         )
-    return NodeSpec(
-        type=ntype,
-        name=name,
-        path=path,
-        line=line,
-        ports=dict(ports),
-        params=dict(params),
-        children=children,
-    )
+
+    def _check_ports(
+        self,
+        cls: type,
+        ntype: str,
+        ports: dict[str, Any],
+        where: tuple[str | int, ...],
+        path: str,
+        line: int | None,
+    ) -> None:
+        chk = self.chk
+        assert is_ports_class(cls)
+        inputs: dict[str, PortInformation] = cls.INPUT_PORTS  # type: ignore[attr-defined]
+        outputs: dict[str, PortInformation] = cls.OUTPUT_PORTS  # type: ignore[attr-defined]
+        declared = {**inputs, **outputs}
+        for port, value in ports.items():
+            at = (*where, "ports", port)
+            if port not in declared:
+                chk.error(at, path, f"unknown port '{port}'", did_you_mean(str(port), declared))
+                continue
+            if is_reference(value):
+                continue
+            if port in outputs:
+                chk.error(
+                    at,
+                    path,
+                    f"output port '{port}' must name a blackboard key, got {value!r}",
+                    f"write '{port}: \"{{{port}}}\"'",
+                )
+                continue
+            problem = _literal_problem(value, declared[port])
+            if problem:
+                chk.error(
+                    at,
+                    path,
+                    f"port '{port}' {problem}",
+                    f"write a literal of that type or a blackboard key '{{{port}}}'",
+                )
+                continue
+            kind = planner_kind(ntype, cls) if port == "planner" else None
+            if kind and isinstance(value, str) and value and ":" not in value:
+                known = self._planners(kind)
+                if known and value not in known:
+                    chk.error(
+                        at,
+                        path,
+                        f"unknown {kind} planner '{value}'",
+                        did_you_mean(value, known),
+                    )
+        for port, info in inputs.items():
+            if info.required and not info.has_default and port not in ports:
+                chk.error(
+                    (*where, "ports") if (*where, "ports") in chk.lines else None,
+                    path,
+                    f"missing required port '{port}'",
+                    f"add '{port}: \"{{{port}}}\"' to its ports ({info.description})",
+                    line=None if (*where, "ports") in chk.lines else line,
+                )
+
+    def _check_params(
+        self,
+        ntype: str,
+        params: dict[str, Any],
+        where: tuple[str | int, ...],
+        path: str,
+        line: int | None,
+    ) -> None:
+        chk = self.chk
+        allowed = CONTROL_PARAMS.get(ntype, {})
+        for key, value in params.items():
+            at = (*where, "params", key)
+            if key not in allowed:
+                chk.error(
+                    at,
+                    path,
+                    f"unknown parameter '{key}'",
+                    did_you_mean(str(key), allowed) if allowed else f"'{ntype}' takes none",
+                )
+                continue
+            want = allowed[key]
+            if not isinstance(value, want) or (want is int and isinstance(value, bool)):
+                chk.error(at, path, f"parameter '{key}' must be {want.__name__}, got {value!r}")
+            elif key == "policy" and value not in PARALLEL_POLICIES:
+                chk.error(
+                    at, path, f"unknown policy '{value}'", did_you_mean(value, PARALLEL_POLICIES)
+                )
+        for key in REQUIRED_PARAMS.get(ntype, ()):
+            if key not in params:
+                want = CONTROL_PARAMS[ntype][key].__name__
+                chk.error(
+                    (*where, "params") if params else None,
+                    path,
+                    f"missing parameter '{key}'",
+                    f"add 'params: {{{key}: <{want}>}}'",
+                    line=None if params else line,
+                )
+
+    def _planners(self, kind: str) -> set[str]:
+        if kind not in self.planners:
+            from .. import registry
+
+            try:
+                self.planners[kind] = set(registry.available(kind))
+            except SassError:
+                self.planners[kind] = set()
+        return self.planners[kind]
 
 
-def _check_literal(
-    value: Any, info: PortInformation, where: tuple[str | int, ...], path: str, fail: Any
-) -> None:
+def _literal_problem(value: Any, info: PortInformation) -> str | None:
+    """Why ``value`` cannot be the literal of a port of that type, or ``None``."""
     want = info.data_type
-    ok = True
+    name = getattr(want, "__name__", str(want))
     if want is bool:
         ok = isinstance(value, bool)
     elif want is int:
@@ -325,87 +664,219 @@ def _check_literal(
         ok = isinstance(value, (int, float)) and not isinstance(value, bool)
     elif want is str:
         ok = isinstance(value, str)
-    elif want in (tuple, object):
-        ok = False
-    if not ok:
-        name = getattr(want, "__name__", str(want))
-        raise fail(
-            where,
-            path,
-            f"port expects {name}, got literal {value!r}",
-            "write a literal of that type or a blackboard key '{key}'",
-        )
+    else:
+        return f"takes a blackboard key: {name} values have no literal form, got {value!r}"
+    if isinstance(value, str) and ("{" in value or "}" in value):
+        return f"has a malformed key {value!r} (write '{{key}}' with letters, digits, '_', '/')"
+    return None if ok else f"expects {name}, got literal {value!r}"
 
 
-def _check_subtrees(doc: TreeDocument, fail: Any) -> None:
-    def visit(node: NodeSpec, stack: tuple[str, ...], where: tuple[str | int, ...]) -> None:
-        if node.type == "SubTree":
-            assert node.tree is not None
-            if node.tree not in doc.trees:
-                raise fail(
-                    where,
+def _check_recursion(doc: TreeDocument, chk: _Checker) -> None:
+    """Report each subtree cycle once, at the SubTree node that closes it."""
+    uses: dict[str, list[NodeSpec]] = {
+        t: list(_subtree_nodes(root)) for t, root in doc.trees.items()
+    }
+    state: dict[str, int] = {}  # 1 = on the stack, 2 = done
+
+    def visit(tree: str, stack: tuple[str, ...]) -> None:
+        state[tree] = 1
+        for node in uses.get(tree, ()):
+            target = node.tree or ""
+            if target not in doc.trees:
+                continue
+            if state.get(target) == 1:
+                chain = " -> ".join((*stack[stack.index(target) :], target))
+                chk.error(
+                    None,
                     node.path,
-                    f"unknown subtree '{node.tree}'",
-                    did_you_mean(node.tree, doc.trees),
+                    f"recursive subtree: {chain}",
+                    "a tree may not contain itself; factor the shared part into another tree",
+                    line=node.line,
                 )
-            if node.tree in stack:
-                chain = " -> ".join((*stack, node.tree))
-                raise fail(
-                    where, node.path, f"recursive subtree: {chain}", "a tree may not contain itself"
-                )
-            declared = doc.ports.get(node.tree, {})
-            for key in node.remap:
-                if declared and key not in declared:
-                    raise fail(
-                        (*where, "remap", key),
-                        node.path,
-                        f"subtree '{node.tree}' has no port '{key}'",
-                        did_you_mean(key, declared),
-                    )
-            visit(doc.trees[node.tree], (*stack, node.tree), ("trees", node.tree, "root"))
-            return
-        for i, child in enumerate(node.children):
-            visit(child, stack, (*where, "children", i))
+            elif target not in state:
+                visit(target, (*stack, target))
+        state[tree] = 2
 
-    visit(doc.trees[doc.main], (doc.main,), ("trees", doc.main, "root"))
+    order = [doc.main, *[t for t in doc.trees if t != doc.main]]
+    for tree in order:
+        if tree in doc.trees and tree not in state:
+            visit(tree, (tree,))
+
+
+def _subtree_nodes(node: NodeSpec) -> Iterator[NodeSpec]:
+    if node.type == "SubTree":
+        yield node
+    for child in node.children:
+        yield from _subtree_nodes(child)
+
+
+# ----------------------------------------------------------------- YAML syntax error places
+
+
+def _place_at_line(text: str, line: int) -> str | None:
+    """The node path at ``line`` of a tree file that does not parse (best effort)."""
+    stack: list[list[Any]] = []  # [container, pending key, expecting a key]
+    root: list[Any] = []
+
+    def attach(value: Any) -> None:
+        if not stack:
+            root.append(value)
+            return
+        top = stack[-1]
+        if isinstance(top[0], dict):
+            if top[2]:
+                top[1] = value if isinstance(value, (str, int)) else None
+                top[2] = False
+            else:
+                top[0][top[1]] = value
+                top[2] = True
+        else:
+            top[0].append(value)
+
+    try:
+        for ev in yaml.parse(text, Loader=yaml.SafeLoader):
+            if ev.start_mark.line + 1 > line:
+                break
+            if isinstance(ev, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+                obj: Any = {} if isinstance(ev, yaml.MappingStartEvent) else []
+                attach(obj)
+                stack.append([obj, None, True])
+            elif isinstance(ev, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+                stack.pop()
+                if stack and isinstance(stack[-1][0], dict):
+                    stack[-1][2] = True
+            elif isinstance(ev, (yaml.ScalarEvent, yaml.AliasEvent)):
+                attach(getattr(ev, "value", None))
+    except yaml.YAMLError:
+        pass
+    keys: list[Any] = []
+    objs: list[Any] = []
+    for i, (obj, key, expecting) in enumerate(stack):
+        objs.append(obj)
+        if isinstance(obj, dict):
+            if expecting:
+                break
+            keys.append(key)
+        else:
+            keys.append(len(obj) - 1 if i + 1 < len(stack) else len(obj))
+    if len(keys) < 2 or keys[0] != "trees":
+        return None
+    place = str(keys[1])
+    if len(keys) < 3 or keys[2] != "root":
+        return place
+    k = 3
+    node = objs[3] if len(objs) > 3 else None
+    while True:
+        if not isinstance(node, dict):
+            return place
+        place += "/" + str(node.get("name") or node.get("type") or "?")
+        if k + 1 < len(keys) and keys[k] == "children":
+            idx = keys[k + 1]
+            kids = node.get("children")
+            node = (
+                kids[idx]
+                if isinstance(kids, list) and isinstance(idx, int) and idx < len(kids)
+                else None
+            )
+            if node is None:
+                return f"{place}/children[{idx}]"
+            k += 2
+            continue
+        return place
+
+
+# ------------------------------------------------------------------------------- expanding
+
+
+@dataclasses.dataclass(frozen=True)
+class Const:
+    """A literal bound to a port (directly or through a SubTree remap)."""
+
+    value: Any
+
+
+Binding = str | Const
+"""An absolute blackboard key, or a literal."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Instance:
+    """One node of the main tree with subtrees expanded, as every robot builds it.
+
+    ``path`` is stable across runs (names from the main tree's name down, SubTree nodes
+    included); ``bindings`` maps each port the file sets (for a SubTree: each remap) to
+    the absolute key or literal it resolves to.
+    """
+
+    spec: NodeSpec
+    path: str
+    namespace: str
+    bindings: dict[str, Binding]
+    children: tuple[Instance, ...]
+
+    def iterate(self) -> Iterator[Instance]:
+        yield self
+        for child in self.children:
+            yield from child.iterate()
+
+
+def expand(doc: TreeDocument, *, namespace: str = "/", tree: str | None = None) -> Instance:
+    """The instance tree of ``tree`` (default: main) with every key under ``namespace``."""
+    name = tree or doc.main
+    ns = namespace.rstrip("/")
+    return _expand(doc.trees[name], doc, ns, {}, name)
+
+
+def _resolve(value: Any, ns: str, table: dict[str, Binding]) -> Binding:
+    if is_reference(value):
+        key = reference_key(value)
+        return table[key] if key in table else f"{ns}/{key}"
+    return Const(value)
+
+
+def _expand(
+    spec: NodeSpec, doc: TreeDocument, ns: str, table: dict[str, Binding], parent: str
+) -> Instance:
+    path = f"{parent}/{spec.name}"
+    if spec.type == "SubTree":
+        assert spec.tree is not None
+        bindings = {k: _resolve(v, ns, table) for k, v in spec.remap.items()}
+        root = _expand(doc.trees[spec.tree], doc, f"{ns}/{spec.name}", bindings, path)
+        return Instance(spec, path, ns or "/", bindings, (root,))
+    bindings = {port: _resolve(v, ns, table) for port, v in spec.ports.items()}
+    children = tuple(_expand(c, doc, ns, table, path) for c in spec.children)
+    return Instance(spec, path, ns or "/", bindings, children)
 
 
 # ------------------------------------------------------------------------------- building
 
 
-def _const(value: Any) -> str:
+def const_placeholder(value: Any) -> str:
+    """py_trees' encoding of a literal port value (``__const_0__DOT__5``)."""
     text = ("true" if value else "false") if isinstance(value, bool) else str(value)
     return CONST_PREFIX + text.replace(".", DOT_REPLACEMENT)
 
 
 def build_tree(doc: TreeDocument, *, namespace: str = "/") -> py_trees.behaviour.Behaviour:
-    """Instantiate the main tree with every key under ``namespace`` (e.g. ``/robot_3``)."""
+    """Instantiate the main tree with every key under ``namespace`` (e.g. ``/robot_3``).
+
+    Every node gets its instance path as attribute :data:`TREE_PATH`.
+    """
     types = node_types()
-    return _build(doc.trees[doc.main], doc, types, namespace.rstrip("/") or "", {})
+    return _build(expand(doc, namespace=namespace), types)
 
 
-def _resolve(value: Any, ns: str, table: dict[str, Any]) -> str:
-    """A port value to an absolute key (references) or a const placeholder (literals)."""
-    if is_reference(value):
-        m = _REF.match(value)
-        assert m is not None
-        key = m.group(1)
-        if key in table:
-            return str(table[key])
-        return f"{ns}/{key}"
-    return _const(value)
+@functools.cache
+def _accepts(cls: type) -> frozenset[str]:
+    return frozenset(inspect.signature(cls).parameters)
 
 
-def _build(
-    spec: NodeSpec, doc: TreeDocument, types: dict[str, type], ns: str, table: dict[str, Any]
-) -> py_trees.behaviour.Behaviour:
+def _build(inst: Instance, types: dict[str, type]) -> py_trees.behaviour.Behaviour:
+    spec = inst.spec
     if spec.type == "SubTree":
-        assert spec.tree is not None
-        sub_ns = f"{ns}/{spec.name}"
-        sub_table = {k: _resolve(v, ns, table) for k, v in spec.remap.items()}
-        return _build(doc.trees[spec.tree], doc, types, sub_ns, sub_table)
+        return _build(inst.children[0], types)
     cls = types[spec.type]
-    children = [_build(c, doc, types, ns, table) for c in spec.children]
+    children = [_build(c, types) for c in inst.children]
     kwargs: dict[str, Any] = {"name": spec.name}
     params = dict(spec.params)
     if spec.type == "Parallel":
@@ -417,13 +888,23 @@ def _build(
             else py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=sync)
         )
     kwargs.update(params)
-    sig = inspect.signature(cls)
-    if "children" in sig.parameters:
+    accepts = _accepts(cls)
+    if "children" in accepts:
         kwargs["children"] = children
-    elif "child" in sig.parameters:
+    elif "child" in accepts:
         kwargs["child"] = children[0]
     node = cls(**kwargs)
     if isinstance(node, PortsMixin):
-        remaps = {port: _resolve(v, ns, table) for port, v in spec.ports.items()}
-        node.setup_ports(port_remappings=remaps, subtree_namespace=ns or "/")
+        remaps = {
+            port: const_placeholder(b.value) if isinstance(b, Const) else b
+            for port, b in inst.bindings.items()
+        }
+        node.setup_ports(port_remappings=remaps, subtree_namespace=inst.namespace)
+    setattr(node, TREE_PATH, inst.path)
     return node
+
+
+def tree_path(node: py_trees.behaviour.Behaviour) -> str | None:
+    """The instance path :func:`build_tree` gave ``node``, if it built it."""
+    value = getattr(node, TREE_PATH, None)
+    return value if isinstance(value, str) else None

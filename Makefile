@@ -1,0 +1,43 @@
+# Two commands on a fresh machine: `make demo` (set up, run the paper's static scenario)
+# and `make test` (set up, run the test suite). Everything lives in .venv.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: demo test lint bench setup graphviz clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+# Graphviz renders tree diagrams to SVG/PNG; install it where apt-get can (Debian/Ubuntu).
+graphviz:
+	@command -v dot >/dev/null 2>&1 || { \
+	  if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	    (apt-get update -qq && apt-get install -y -qq graphviz >/dev/null) || \
+	      echo "note: could not install graphviz; SVG uses the built-in renderer"; \
+	  else \
+	    echo "note: install Graphviz for PNG tree diagrams: sudo apt-get install graphviz"; \
+	  fi; }
+
+demo: $(STAMP)
+	$(BIN)/sass run scenarios/static.yaml --out runs/static
+
+test: $(STAMP) graphviz
+	$(BIN)/python -m pytest
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+	$(BIN)/mypy
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench.py
+
+clean:
+	rm -rf $(VENV) runs

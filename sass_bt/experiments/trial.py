@@ -1,0 +1,96 @@
+"""One trial: a cell's scenario run with one seed; what a worker process runs.
+
+:func:`run_trial` never raises for a failing run: the error becomes part of the record, so
+one bad trial does not stop a sweep. Everything in a record except ``elapsed_s`` and
+``worker`` is a function of the trial alone, whichever process or machine ran it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+import socket
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+ERROR = "error"
+
+
+@dataclasses.dataclass(frozen=True)
+class Trial:
+    trial_id: str
+    experiment: str
+    cell: int
+    label: str
+    axes: dict[str, Any]
+    seed: int
+    scenario_path: str
+    data: dict[str, Any]
+    metrics: tuple[str, ...]
+
+
+def canonical(value: Any) -> str:
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+
+
+def trial_id(experiment: str, data: dict[str, Any], seed: int) -> str:
+    """A stable id: the hash of the experiment's name, the cell's full scenario and the seed."""
+    text = canonical({"experiment": experiment, "scenario": data, "seed": seed})
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+
+
+def base_record(trial: Trial) -> dict[str, Any]:
+    return {
+        "trial_id": trial.trial_id,
+        "experiment": trial.experiment,
+        "cell": trial.cell,
+        "label": trial.label,
+        "axes": dict(trial.axes),
+        "seed": trial.seed,
+    }
+
+
+def error_record(trial: Trial, error: str, detail: str = "") -> dict[str, Any]:
+    return {
+        **base_record(trial),
+        "status": ERROR,
+        "error": error,
+        "metrics": {},
+        "traceback": detail,
+        "elapsed_s": 0.0,
+        "worker": "",
+    }
+
+
+def run_trial(trial: Trial) -> dict[str, Any]:
+    """Run one trial; return its record (metrics, or the error it raised)."""
+    from ..scenario import PROJECT_ROOT, build_scenario
+    from ..simulation import Simulation
+    from .metrics import measure
+
+    start = time.perf_counter()
+    path = Path(trial.scenario_path)
+    if not path.is_absolute():
+        path = PROJECT_ROOT / path
+    try:
+        scenario = build_scenario(trial.data, path=str(path), seed=trial.seed)
+        result = Simulation(scenario).run(progress=False)
+        metrics = measure(result.summary, trial.metrics)
+        record = {
+            **base_record(trial),
+            "status": result.status,
+            "error": "",
+            "metrics": metrics,
+            "traceback": "",
+        }
+    except Exception as exc:  # a failing trial is data, not the end of the sweep
+        record = error_record(
+            trial, f"{type(exc).__name__}: {exc}".splitlines()[0], traceback.format_exc()
+        )
+    record["elapsed_s"] = round(time.perf_counter() - start, 3)
+    record["worker"] = f"{socket.gethostname()}:{os.getpid()}"
+    return record

@@ -1,0 +1,299 @@
+"""``sass planners list`` and ``sass compare``: what is installed, and what swapping one buys.
+
+``sass compare SCENARIO --planner formation=cata-u --seeds 10`` runs the scenario over the
+same seeds twice, once with the scenario's planners (side A) and once with the swapped ones
+(side B), and prints side by side the conflicts, the energy and each side's formation
+distance against the Hungarian optimum of the same instances. The numbers are computed by
+:func:`compare` and rendered by the pure :func:`format_comparison`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import registry
+from .errors import PlannerError, SassError
+from .planning import KINDS
+
+# --------------------------------------------------------------------------- planners list
+
+
+def format_planners(specs: Iterable[registry.PlannerSpec]) -> tuple[str, list[str]]:
+    """The listing of ``specs`` and the problems found while loading them."""
+    lines: list[str] = []
+    problems: list[str] = []
+    kind = None
+    for spec in specs:
+        if spec.kind != kind:
+            kind = spec.kind
+            if lines:
+                lines.append("")
+            lines.append(f"{kind} planners (entry-point group {spec.group})")
+        try:
+            cls = spec.load()
+        except PlannerError as exc:
+            lines.append(f"  {spec.id}  [cannot be loaded]")
+            lines.append(f"      from  {spec.origin}")
+            for other in spec.clashes:
+                lines.append(f"      and   {other.origin}")
+            lines.append(f"      error {exc}")
+            problems.append(f"{spec.kind} planner '{spec.id}'")
+            continue
+        doc = (cls.__doc__ or "").strip().splitlines()
+        summary = f"  {doc[0]}" if doc else ""
+        lines.append(f"  {spec.id}  {cls.__name__}{summary}")
+        lines.append(f"      from  {spec.origin}")
+        declared = getattr(cls, "PARAMETERS", ())
+        if not declared:
+            lines.append("      no parameters")
+        width = max(
+            (len(f"{p.name}: {registry.describe_type(p)} = {p.default!r}") for p in declared),
+            default=0,
+        )
+        for p in declared:
+            head = f"{p.name}: {registry.describe_type(p)} = {p.default!r}"
+            lines.append(f"      {head.ljust(width)}  {p.description}")
+    return "\n".join(lines), problems
+
+
+def cmd_list(args: argparse.Namespace) -> int:
+    if args.kind is not None and args.kind not in KINDS:
+        registry.available(args.kind)  # raises with the known kinds
+    text, problems = format_planners(registry.specs(args.kind))
+    print(text or "no planners installed")
+    if problems:
+        raise PlannerError(
+            f"{len(problems)} installed planner(s) cannot be loaded: {', '.join(problems)}",
+            fix="see the listing above",
+        )
+    return 0
+
+
+# --------------------------------------------------------------------------- compare
+
+
+@dataclasses.dataclass(frozen=True)
+class Side:
+    """One side of a comparison: its planners and one summary per seed."""
+
+    label: str
+    planners: dict[str, str]
+    runs: tuple[dict[str, Any], ...]
+
+
+@dataclasses.dataclass(frozen=True)
+class Comparison:
+    scenario: str
+    law: str
+    seeds: tuple[int, ...]
+    sides: tuple[Side, Side]
+
+
+METRICS: tuple[tuple[str, Callable[[dict[str, Any]], float]], ...] = (
+    ("ticks", lambda s: s["ticks"]),
+    ("conflicts: total", lambda s: s["conflicts"]["total"]),
+    ("  selection", lambda s: s["conflicts"]["selection"]),
+    ("  formation", lambda s: s["conflicts"]["formation"]),
+    ("  contested vertices", lambda s: s["conflicts"]["formation_contested"]),
+    ("  routing", lambda s: s["conflicts"]["routing"]),
+    ("  potential collisions", lambda s: s["conflicts"]["routing_pairs"]),
+    ("energy (%): moving", lambda s: s["energy"]["moving"]),
+    ("  idle", lambda s: s["energy"]["idle"]),
+    ("  communication", lambda s: s["energy"]["communication"]),
+    ("  total", lambda s: s["energy"]["total"]),
+    ("formation distance (px): planned", lambda s: s["formation_distance"]["planned"]),
+    ("  optimal (Hungarian)", lambda s: s["formation_distance"]["optimal"]),
+    ("  ratio planned / optimal", lambda s: s["formation_distance"]["ratio"]),
+)
+"""Row label and how to read it from a run summary, in the order printed."""
+
+
+def compare(
+    scenario: str | Path,
+    swaps: dict[str, str],
+    *,
+    seeds: Sequence[int] | None = None,
+    n_seeds: int = 10,
+    law: str | None = None,
+    tree: str | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> Comparison:
+    """Run ``scenario`` with its planners and with ``swaps`` over the same seeds.
+
+    ``seeds`` defaults to ``n_seeds`` consecutive seeds from the scenario's own. Every
+    planner is built once before the first run, so a misspelt name fails at once.
+    """
+    from .scenario import load_scenario
+    from .simulation import Simulation
+
+    if not swaps:
+        raise SassError("nothing to compare", fix="swap a planner, e.g. --planner formation=cata-u")
+    base = load_scenario(scenario, law=law)
+    swapped = load_scenario(scenario, law=law, planners=swaps)
+    for loaded in (base, swapped):
+        for kind, name in loaded.planners.items():
+            registry.create(kind, name, loaded.planner_params.get(kind))
+    if seeds is None:
+        if n_seeds < 1:
+            raise SassError(f"--seeds {n_seeds}: need at least one seed")
+        seeds = range(base.seed, base.seed + n_seeds)
+    sides: list[Side] = []
+    for label, overrides in (("A", {}), ("B", swaps)):
+        runs = []
+        planners: dict[str, str] = {}
+        for seed in seeds:
+            if progress is not None:
+                progress(f"side {label}, seed {seed}")
+            loaded = load_scenario(scenario, law=law, seed=seed, planners=overrides or None)
+            planners = dict(loaded.planners)
+            runs.append(Simulation(loaded, tree=tree).run().summary)
+        sides.append(Side(label, planners, tuple(runs)))
+    return Comparison(
+        scenario=base.name, law=base.law, seeds=tuple(seeds), sides=(sides[0], sides[1])
+    )
+
+
+def _mean_sd(values: Sequence[float]) -> tuple[float, float]:
+    array = np.asarray(values, dtype=float)
+    sd = float(array.std(ddof=1)) if len(array) > 1 else 0.0
+    return float(array.mean()), sd
+
+
+def _figure(value: float, ratio: bool) -> str:
+    return f"{value:.3f}" if ratio else f"{value:.1f}" if abs(value) < 1e5 else f"{value:.3g}"
+
+
+def format_comparison(result: Comparison) -> str:
+    """The side-by-side table: mean ± sd over the seeds, and B − A."""
+    a, b = result.sides
+    seeds = result.seeds
+    span = f"{seeds[0]}..{seeds[-1]}" if len(seeds) > 1 else f"{seeds[0]}"
+    rows: list[tuple[str, str, str, str]] = [
+        ("", "A: scenario's planners", "B: swapped", "B - A"),
+    ]
+    for kind in KINDS:
+        pa, pb = a.planners.get(kind, ""), b.planners.get(kind, "")
+        rows.append((f"{kind} planner", pa, pb, "" if pa == pb else "swapped"))
+    done_a = sum(s["status"] == "completed" for s in a.runs)
+    done_b = sum(s["status"] == "completed" for s in b.runs)
+    rows.append(("runs completed", f"{done_a}/{len(a.runs)}", f"{done_b}/{len(b.runs)}", ""))
+    for name, read in METRICS:
+        ratio = "ratio" in name
+        ma, sa = _mean_sd([read(s) for s in a.runs])
+        mb, sb = _mean_sd([read(s) for s in b.runs])
+        rows.append(
+            (
+                name,
+                f"{_figure(ma, ratio)} ± {_figure(sa, ratio)}",
+                f"{_figure(mb, ratio)} ± {_figure(sb, ratio)}",
+                f"{mb - ma:+.3f}" if ratio else f"{mb - ma:+.1f}",
+            )
+        )
+    ratios = [[s["formation_distance"]["ratio"] for s in side.runs] for side in (a, b)]
+    rows.append(
+        (
+            "  ratio min..max",
+            f"{min(ratios[0]):.3f}..{max(ratios[0]):.3f}",
+            f"{min(ratios[1]):.3f}..{max(ratios[1]):.3f}",
+            "",
+        )
+    )
+    widths = [max(len(row[c]) for row in rows) for c in range(4)]
+    head = (
+        f"{result.scenario}, law {result.law}, seeds {span} ({len(seeds)} runs a side); "
+        "mean ± sd over the seeds"
+    )
+    body = [
+        "  ".join((row[0].ljust(widths[0]), *(row[c].rjust(widths[c]) for c in (1, 2, 3)))).rstrip()
+        for row in rows
+    ]
+    return "\n".join([head, *body])
+
+
+def comparison_json(result: Comparison) -> dict[str, Any]:
+    """The per-seed numbers of every row, for a file."""
+    return {
+        "scenario": result.scenario,
+        "law": result.law,
+        "seeds": list(result.seeds),
+        "sides": {
+            side.label: {
+                "planners": side.planners,
+                "runs": [
+                    {
+                        "seed": seed,
+                        "status": s["status"],
+                        **{n.strip(): read(s) for n, read in METRICS},
+                    }
+                    for seed, s in zip(result.seeds, side.runs, strict=True)
+                ],
+            }
+            for side in result.sides
+        },
+    }
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from .cli import _planner_overrides
+
+    def note(text: str) -> None:
+        print(f"sass compare: {text}", file=sys.stderr, flush=True)
+
+    result = compare(
+        args.scenario,
+        _planner_overrides(args.planner),
+        n_seeds=args.seeds,
+        seeds=range(args.seed, args.seed + args.seeds) if args.seed is not None else None,
+        law=args.law,
+        tree=args.tree,
+        progress=None if args.quiet else note,
+    )
+    print(format_comparison(result))
+    if args.out:
+        out = Path(args.out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(json.dumps(comparison_json(result), indent=1) + "\n", encoding="utf-8")
+        print(f"wrote {out}")
+    return 0
+
+
+# --------------------------------------------------------------------------- sub-commands
+
+
+def register(subparsers: Any) -> None:
+    """Add ``planners list`` and ``compare`` to the ``sass`` command line."""
+    planners = subparsers.add_parser("planners", help="the installed planners")
+    sub = planners.add_subparsers(dest="planners_command", required=True)
+    listing = sub.add_parser(
+        "list", help="every installed planner: kind, parameters and where it comes from"
+    )
+    listing.add_argument("--kind", help=f"only this kind ({', '.join(KINDS)})")
+    listing.set_defaults(func=cmd_list)
+
+    cmp = subparsers.add_parser(
+        "compare",
+        help="run a scenario with its planners and with swapped ones over N seeds",
+    )
+    cmp.add_argument("scenario", help="scenario YAML file")
+    cmp.add_argument(
+        "--planner",
+        action="append",
+        metavar="KIND=NAME",
+        required=True,
+        help="the swap of side B, e.g. formation=cata-u (repeatable)",
+    )
+    cmp.add_argument("--seeds", type=int, default=10, help="number of seeds (default 10)")
+    cmp.add_argument("--seed", type=int, help="first seed (default: the scenario's)")
+    cmp.add_argument("--law", help="priority law for both sides: Low_E, High_E, T+Low_E, T+High_E")
+    cmp.add_argument("--tree", help="tree YAML file (default: the scenario's)")
+    cmp.add_argument("--out", help="write the per-seed numbers to this JSON file")
+    cmp.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    cmp.set_defaults(func=cmd_compare)
