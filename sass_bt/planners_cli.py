@@ -97,23 +97,43 @@ class Comparison:
     sides: tuple[Side, Side]
 
 
-METRICS: tuple[tuple[str, Callable[[dict[str, Any]], float]], ...] = (
-    ("ticks", lambda s: s["ticks"]),
-    ("conflicts: total", lambda s: s["conflicts"]["total"]),
-    ("  selection", lambda s: s["conflicts"]["selection"]),
-    ("  formation", lambda s: s["conflicts"]["formation"]),
-    ("  contested vertices", lambda s: s["conflicts"]["formation_contested"]),
-    ("  routing", lambda s: s["conflicts"]["routing"]),
-    ("  potential collisions", lambda s: s["conflicts"]["routing_pairs"]),
-    ("energy (%): moving", lambda s: s["energy"]["moving"]),
-    ("  idle", lambda s: s["energy"]["idle"]),
-    ("  communication", lambda s: s["energy"]["communication"]),
-    ("  total", lambda s: s["energy"]["total"]),
-    ("formation distance (px): planned", lambda s: s["formation_distance"]["planned"]),
-    ("  optimal (Hungarian)", lambda s: s["formation_distance"]["optimal"]),
-    ("  ratio planned / optimal", lambda s: s["formation_distance"]["ratio"]),
+METRICS: tuple[tuple[str, str, Callable[[dict[str, Any]], float]], ...] = (
+    ("ticks", "ticks", lambda s: s["ticks"]),
+    ("conflicts.total", "conflicts: total", lambda s: s["conflicts"]["total"]),
+    ("conflicts.selection", "  selection", lambda s: s["conflicts"]["selection"]),
+    ("conflicts.formation", "  formation", lambda s: s["conflicts"]["formation"]),
+    (
+        "conflicts.formation_contested",
+        "  contested vertices",
+        lambda s: s["conflicts"]["formation_contested"],
+    ),
+    ("conflicts.routing", "  routing", lambda s: s["conflicts"]["routing"]),
+    (
+        "conflicts.routing_pairs",
+        "  potential collisions",
+        lambda s: s["conflicts"]["routing_pairs"],
+    ),
+    ("energy.moving", "energy (%): moving", lambda s: s["energy"]["moving"]),
+    ("energy.idle", "  idle", lambda s: s["energy"]["idle"]),
+    ("energy.communication", "  communication", lambda s: s["energy"]["communication"]),
+    ("energy.total", "  total", lambda s: s["energy"]["total"]),
+    (
+        "formation_distance.planned",
+        "formation distance (px): planned",
+        lambda s: s["formation_distance"]["planned"],
+    ),
+    (
+        "formation_distance.optimal",
+        "  optimal (Hungarian)",
+        lambda s: s["formation_distance"]["optimal"],
+    ),
+    (
+        "formation_distance.ratio",
+        "  ratio planned / optimal",
+        lambda s: s["formation_distance"]["ratio"],
+    ),
 )
-"""Row label and how to read it from a run summary, in the order printed."""
+"""Key, row label and how to read it from a run summary, in the order printed."""
 
 
 def compare(
@@ -171,6 +191,39 @@ def _figure(value: float, ratio: bool) -> str:
     return f"{value:.3f}" if ratio else f"{value:.1f}" if abs(value) < 1e5 else f"{value:.3g}"
 
 
+def _completed(side: Side, seeds: Sequence[int]) -> str:
+    """``9/10 (seed 5: all_dead)``."""
+    others = [
+        f"seed {seed}: {s['status']}"
+        for seed, s in zip(seeds, side.runs, strict=True)
+        if s["status"] != "completed"
+    ]
+    done = f"{len(side.runs) - len(others)}/{len(side.runs)}"
+    return f"{done} ({', '.join(others)})" if others else done
+
+
+def format_per_seed(result: Comparison) -> str:
+    """One line per seed and side: status, ticks, conflicts, energy and formation ratio."""
+    head = ("seed", "side", "status", "ticks", "conflicts", "energy", "ratio")
+    rows = [head]
+    for k, seed in enumerate(result.seeds):
+        for side in result.sides:
+            s = side.runs[k]
+            rows.append(
+                (
+                    str(seed),
+                    side.label,
+                    s["status"],
+                    str(s["ticks"]),
+                    str(s["conflicts"]["total"]),
+                    f"{s['energy']['total']:.1f}",
+                    f"{s['formation_distance']['ratio']:.3f}",
+                )
+            )
+    widths = [max(len(row[c]) for row in rows) for c in range(len(head))]
+    return "\n".join("  ".join(cell.rjust(widths[c]) for c, cell in enumerate(row)) for row in rows)
+
+
 def format_comparison(result: Comparison) -> str:
     """The side-by-side table: mean ± sd over the seeds, and B − A."""
     a, b = result.sides
@@ -182,11 +235,9 @@ def format_comparison(result: Comparison) -> str:
     for kind in KINDS:
         pa, pb = a.planners.get(kind, ""), b.planners.get(kind, "")
         rows.append((f"{kind} planner", pa, pb, "" if pa == pb else "swapped"))
-    done_a = sum(s["status"] == "completed" for s in a.runs)
-    done_b = sum(s["status"] == "completed" for s in b.runs)
-    rows.append(("runs completed", f"{done_a}/{len(a.runs)}", f"{done_b}/{len(b.runs)}", ""))
-    for name, read in METRICS:
-        ratio = "ratio" in name
+    rows.append(("runs completed", _completed(a, seeds), _completed(b, seeds), ""))
+    for key, name, read in METRICS:
+        ratio = key.endswith("ratio")
         ma, sa = _mean_sd([read(s) for s in a.runs])
         mb, sb = _mean_sd([read(s) for s in b.runs])
         rows.append(
@@ -231,7 +282,7 @@ def comparison_json(result: Comparison) -> dict[str, Any]:
                     {
                         "seed": seed,
                         "status": s["status"],
-                        **{n.strip(): read(s) for n, read in METRICS},
+                        **{key: read(s) for key, _, read in METRICS},
                     }
                     for seed, s in zip(result.seeds, side.runs, strict=True)
                 ],
@@ -257,6 +308,9 @@ def cmd_compare(args: argparse.Namespace) -> int:
         progress=None if args.quiet else note,
     )
     print(format_comparison(result))
+    if args.per_seed:
+        print()
+        print(format_per_seed(result))
     if args.out:
         out = Path(args.out)
         out.parent.mkdir(parents=True, exist_ok=True)
@@ -294,6 +348,7 @@ def register(subparsers: Any) -> None:
     cmp.add_argument("--seed", type=int, help="first seed (default: the scenario's)")
     cmp.add_argument("--law", help="priority law for both sides: Low_E, High_E, T+Low_E, T+High_E")
     cmp.add_argument("--tree", help="tree YAML file (default: the scenario's)")
+    cmp.add_argument("--per-seed", action="store_true", help="also print one line per run")
     cmp.add_argument("--out", help="write the per-seed numbers to this JSON file")
     cmp.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     cmp.set_defaults(func=cmd_compare)

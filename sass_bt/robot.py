@@ -83,6 +83,12 @@ class RobotInterface:
         """Discs within ``reach`` that are not routing this tick (seen by the robot's sensors)."""
         return self._sim.static_neighbours(self.index, reach)
 
+    def static_near(
+        self, points: tuple[Point, ...], reach: float
+    ) -> tuple[tuple[float, float, float], ...]:
+        """Discs within ``reach`` of any of ``points`` that are not routing this tick."""
+        return self._sim.static_near(points, reach)
+
     def priority_keys(self) -> list[SortKey]:
         sc = self._sim.scenario
         return law_keys(

@@ -158,6 +158,18 @@ class Simulation:
             for j in np.flatnonzero(mask).tolist()
         )
 
+    def static_near(
+        self, points: tuple[tuple[float, float], ...], reach: float
+    ) -> tuple[tuple[float, float, float], ...]:
+        w = self.world
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        d = np.sqrt(((w.position[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
+        mask = (d <= reach) & ~self._routing & w.alive
+        return tuple(
+            (float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j]))
+            for j in np.flatnonzero(mask).tolist()
+        )
+
     def _update_clearance(self) -> None:
         w = self.world
         alive = np.flatnonzero(w.alive)

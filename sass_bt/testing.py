@@ -205,8 +205,12 @@ class _Subject:
     def cls(self) -> type:
         if isinstance(self.planner, str):
             from . import registry
+            from .errors import PlannerError
 
-            return registry.resolve(self.kind, self.planner)
+            try:
+                return registry.resolve(self.kind, self.planner)
+            except PlannerError as exc:
+                raise self.fail(f"cannot be resolved: {exc}") from exc
         return self.planner if isinstance(self.planner, type) else type(self.planner)
 
     def instance(self) -> Any:

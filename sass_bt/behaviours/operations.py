@@ -91,15 +91,15 @@ class ExecuteSelection(SassBehaviour):
 # ---------------------------------------------------------------------------- formation
 
 
-def formation_radius(radius: float, n: int, robot_radius: float, gap: float = 1.0) -> float:
+def formation_radius(radius: float, n: int, robot_radius: float, gap: float = 3.0) -> float:
     """The task's formation radius, widened when ``n`` discs would not fit on it.
 
-    Neighbouring vertices must be at least ``(2 + gap)`` robot radii apart so that a robot
-    can still slip into its vertex between two seated neighbours.
+    Neighbouring vertices must be at least ``(2 + gap)`` robot radii (plus one unit) apart:
+    with the default gap a robot can still pass between two seated neighbours.
     """
     if n < 2:
         return radius
-    spacing = (2.0 + gap) * robot_radius
+    spacing = (2.0 + gap) * robot_radius + 1.0
     return max(radius, spacing / (2.0 * float(np.sin(np.pi / n))))
 
 
@@ -393,7 +393,8 @@ class ExecuteRoute(SassBehaviour):
         io = self.io
         cset = self.get_input("conflict_set")
         others = self.get_input("others")
-        obstacles = io.static_neighbours(_reach(io.radius, io.step_length) * 2)
+        # The static discs near any member: every member hands the planner the same request.
+        obstacles = io.static_near(tuple(p[1] for p in cset), _reach(io.radius, io.step_length))
         if len(cset) <= 1 and _straight_is_free(cset[0], others, obstacles):
             io.command(cset[0][2])
             return S.SUCCESS

@@ -20,6 +20,7 @@ import yaml
 from py_trees.ports import CONST_PREFIX, DOT_REPLACEMENT, PortInformation, PortsMixin
 
 from ..errors import SassError, TreeError, did_you_mean
+from ..needs import LEVELS
 from ..yamlio import Located, line_of, load_yaml
 
 FORMAT_VERSION = 1
@@ -534,6 +535,14 @@ class _Context:
                 )
             elif not is_composite(cls) and not is_decorator(cls) and raw_children:
                 chk.error((*where, "children"), path, f"'{ntype}' is a leaf and takes no children")
+            if ntype == "NeedsPriority" and len(raw_children) > len(LEVELS):
+                chk.error(
+                    (*where, "children"),
+                    path,
+                    f"'{ntype}' has one child per need ({', '.join(LEVELS)}), got "
+                    f"{len(raw_children)}",
+                    "drop the extra children",
+                )
         return NodeSpec(
             type=ntype,
             name=name,

@@ -1,0 +1,120 @@
+"""``sass experiment run | check | plot | report``."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from pathlib import Path
+from typing import Any
+
+from .backends import BACKENDS, DEFAULT_WORKERS
+
+
+def _command(args: argparse.Namespace) -> str:
+    return "sass " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv else ""
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    from .spec import load_suite
+
+    suite = load_suite(args.file)
+    if args.trials is not None:
+        suite = suite.first_trials(args.trials)
+    total = 0
+    for e in suite.experiments:
+        n = len(e.cells) * len(e.seeds)
+        total += n
+        print(f"{e.name}: {len(e.cells)} cells x {len(e.seeds)} seeds = {n} trials")
+        for c in e.cells:
+            axes = ", ".join(f"{k}={v}" for k, v in c.axes.items())
+            print(f"  [{c.index}] {c.label}: {axes}")
+    print(f"{suite.name}: {total} trials")
+    return 0
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from .backends import make_backend
+    from .runner import run_suite
+    from .spec import load_suite
+
+    suite = load_suite(args.file)
+    if args.trials is not None:
+        suite = suite.first_trials(args.trials)
+    backend = make_backend(args.backend, workers=args.workers, scheduler=args.scheduler)
+    outcome = run_suite(
+        suite,
+        args.out,
+        backend=backend,
+        progress=not args.quiet,
+        retry_errors=args.retry_errors,
+        command=_command(args),
+    )
+    out = Path(args.out)
+    print(
+        f"{suite.name}: {outcome.recorded}/{outcome.total} trials recorded "
+        f"({outcome.already} from before, {outcome.ran} run now in "
+        f"{outcome.elapsed_s:.1f} s), {outcome.errors} with errors"
+    )
+    print(f"table: {out / 'results.csv'}, {out / 'results.jsonl'}")
+    if outcome.interrupted:
+        print(
+            "sass: interrupted; every finished trial is kept; run the same command to resume",
+            file=sys.stderr,
+        )
+        return 130
+    return 1 if outcome.errors else 0
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from .plot import plot_directory
+
+    written = plot_directory(args.dir, formats=tuple(args.format.split(",")))
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from .report import write_report
+
+    path = write_report(args.dir, output=args.output)
+    print(f"wrote {path}")
+    return 0
+
+
+def register(subparsers: Any) -> None:
+    exp = subparsers.add_parser(
+        "experiment", help="sweep scenarios over axes and seeds; plot and report the results"
+    )
+    sub = exp.add_subparsers(dest="experiment_command", required=True)
+
+    run = sub.add_parser("run", help="run (or resume) every trial of an experiment file")
+    run.add_argument("file", help="experiment YAML file, e.g. scenarios/experiments/paper.yaml")
+    run.add_argument("--out", required=True, help="results directory (resumable)")
+    run.add_argument("--backend", choices=BACKENDS, default="local", help="where trials run")
+    run.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786")
+    run.add_argument(
+        "--workers",
+        type=int,
+        help=f"worker processes (default {DEFAULT_WORKERS}; local cluster size for dask)",
+    )
+    run.add_argument("--trials", type=int, help="run only the first N seeds of each experiment")
+    run.add_argument("--retry-errors", action="store_true", help="run failed trials again")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.set_defaults(func=cmd_run)
+
+    check = sub.add_parser("check", help="validate an experiment file and list its cells")
+    check.add_argument("file")
+    check.add_argument("--trials", type=int, help="count only the first N seeds")
+    check.set_defaults(func=cmd_check)
+
+    plot = sub.add_parser("plot", help="draw the figures of a results directory")
+    plot.add_argument("dir")
+    plot.add_argument("--format", default="png,svg", help="comma-separated: png,svg,pdf")
+    plot.set_defaults(func=cmd_plot)
+
+    report = sub.add_parser("report", help="write the Markdown report of a results directory")
+    report.add_argument("dir")
+    report.add_argument("--output", help="report file (default DIR/report.md)")
+    report.set_defaults(func=cmd_report)

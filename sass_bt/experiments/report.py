@@ -1,0 +1,644 @@
+"""The Markdown report: each claim of the paper (SPEC §7) beside what our runs measured.
+
+A claim is checked with paired comparisons: the cells of an experiment share their seeds,
+so seed ``k`` gives both cells the same initial batteries, and the difference per seed is
+tested with the two-sided Wilcoxon signed-rank test (``alpha = 0.05``). A trend over the
+scales is tested with Spearman's rank correlation over every trial. Verdicts are computed;
+the explanations of why a claim fails are the model's (``docs/model.md``), chosen by what
+the numbers show.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+from .metrics import METRICS
+from .plot import FIGURES_DIR
+from .results import Results, Stat, stat
+
+ALPHA = 0.05
+REPORT = "report.md"
+
+SUPPORTED = "supported"
+PARTLY = "partly supported"
+NOT_SUPPORTED = "not supported"
+CONTRADICTED = "contradicted"
+NOT_MEASURED = "not measured"
+
+# The paper's Table II (energy consumed per robot, battery %): style, law, conflict handling.
+PAPER_TABLE_II: tuple[tuple[str, str, bool, float, float, float], ...] = (
+    ("1+1+1", "High_E", True, 69.42, 55.52, 64.18),
+    ("1+1+1", "Low_E", True, 63.09, 45.70, 56.00),
+    ("1+1+1", "T+High_E", True, 70.04, 56.75, 63.24),
+    ("1+1+1", "T+Low_E", True, 63.25, 49.18, 56.62),
+    ("1+2", "T+Low_E", True, 45.97, 31.78, 39.60),
+    ("2+1", "T+Low_E", True, 44.69, 31.66, 39.07),
+    ("1+1+1", "T+Low_E", False, 49.88, 29.48, 41.20),
+    ("1+2", "T+Low_E", False, 32.70, 23.14, 28.50),
+    ("2+1", "T+Low_E", False, 38.53, 24.72, 30.36),
+)
+
+
+@dataclasses.dataclass(frozen=True)
+class Comparison:
+    """``lower`` was claimed to give a lower ``metric`` than ``higher``."""
+
+    experiment: str
+    metric: str
+    lower: str
+    higher: str
+    a: Stat
+    b: Stat
+    pairs: int
+    wins: int
+    ties: int
+    p: float | None
+
+    @property
+    def verdict(self) -> str:
+        if self.pairs == 0:
+            return NOT_MEASURED
+        if self.ties == self.pairs:
+            return "identical"
+        direction = self.a.mean < self.b.mean
+        significant = self.p is not None and self.p < ALPHA
+        if direction and significant:
+            return SUPPORTED
+        if not direction and significant:
+            return CONTRADICTED
+        return "no significant difference"
+
+    def line(self) -> str:
+        p = "n/a" if self.p is None else f"{self.p:.3g}"
+        return (
+            f"{self.lower} {self.a} vs {self.higher} {self.b}: lower in {self.wins}/"
+            f"{self.pairs} seeds, equal in {self.ties}, Wilcoxon p = {p} → **{self.verdict}**"
+        )
+
+
+def _wilcoxon(diffs: list[float]) -> float | None:
+    nonzero = [d for d in diffs if d != 0]
+    if not nonzero:
+        return None
+    from scipy.stats import wilcoxon
+
+    return float(wilcoxon(nonzero).pvalue)
+
+
+def compare(
+    res: Results, experiment: str, lower: dict[str, Any], higher: dict[str, Any], metric: str
+) -> Comparison | None:
+    a_cell = res.find_cell(experiment, lower)
+    b_cell = res.find_cell(experiment, higher)
+    if a_cell is None or b_cell is None:
+        return None
+    a = res.by_seed(experiment, a_cell["index"], metric)
+    b = res.by_seed(experiment, b_cell["index"], metric)
+    seeds = sorted(set(a) & set(b))
+    diffs = [a[s] - b[s] for s in seeds]
+    return Comparison(
+        experiment=experiment,
+        metric=metric,
+        lower=a_cell["label"],
+        higher=b_cell["label"],
+        a=stat([a[s] for s in seeds]),
+        b=stat([b[s] for s in seeds]),
+        pairs=len(seeds),
+        wins=sum(1 for d in diffs if d < 0),
+        ties=sum(1 for d in diffs if d == 0),
+        p=_wilcoxon(diffs),
+    )
+
+
+def overall(verdicts: Sequence[str]) -> str:
+    measured = [v for v in verdicts if v != NOT_MEASURED]
+    if not measured:
+        return NOT_MEASURED
+    if all(v == SUPPORTED for v in measured):
+        return SUPPORTED
+    if any(v == SUPPORTED for v in measured):
+        return PARTLY
+    if any(v == CONTRADICTED for v in measured):
+        return CONTRADICTED
+    return NOT_SUPPORTED
+
+
+@dataclasses.dataclass
+class Claim:
+    key: str
+    text: str
+    source: str
+    measured: str = ""
+    verdict: str = NOT_MEASURED
+    details: list[str] = dataclasses.field(default_factory=list)
+    why: list[str] = dataclasses.field(default_factory=list)
+
+
+# ----------------------------------------------------------------------------- the claims
+
+LOW_LAWS = (("Low_E", "High_E"), ("T+Low_E", "T+High_E"))
+KEY_METRICS = ("conflicts.total", "routing_waits", "energy.total")
+
+
+def _pure_law(res: Results, experiment: str, law: str) -> dict[str, Any] | None:
+    """The cell of ``law`` with the paper's planner (not CATA_U) and conflict handling."""
+    exp = res.experiments.get(experiment)
+    if exp is None:
+        return None
+    for c in exp["cells"]:
+        ax = c["axes"]
+        if (
+            ax.get("law") == law
+            and ax.get("formation", "distance-matrix") == "distance-matrix"
+            and ax.get("conflict_handling", True) is True
+            and Path(str(ax.get("scenario", ""))).stem in ("", "dynamic-1-1-1")
+        ):
+            return dict(ax)
+    return None
+
+
+def claim_laws(res: Results) -> Claim:
+    claim = Claim(
+        "laws",
+        "T+Low_E and Low_E give fewer conflicts and less energy than the High_E laws",
+        "paper §Impact of priority laws (batteries N(90, 30)); also §Static (T+Low_E best) "
+        "and Table II (1+1+1)",
+    )
+    verdicts: list[str] = []
+    summary: list[str] = []
+    for exp, metrics in (
+        ("laws", KEY_METRICS),
+        ("static", KEY_METRICS),
+        ("dynamic", ("consumed.mean", "conflicts.total")),
+    ):
+        if exp not in res.experiments:
+            continue
+        for metric in metrics:
+            for low, high in LOW_LAWS:
+                a, b = _pure_law(res, exp, low), _pure_law(res, exp, high)
+                if a is None or b is None:
+                    continue
+                c = compare(res, exp, a, b, metric)
+                if c is None or c.pairs == 0:
+                    continue
+                claim.details.append(f"{exp}, {metric}: {c.line()}")
+                verdicts.append(c.verdict)
+                if metric in ("conflicts.total", "energy.total", "consumed.mean"):
+                    summary.append(f"{exp} {metric} {low} {c.a.mean:.4g} vs {high} {c.b.mean:.4g}")
+    claim.verdict = overall(verdicts)
+    claim.measured = "; ".join(summary[:4]) + (" …" if len(summary) > 4 else "")
+    if claim.verdict != SUPPORTED and verdicts:
+        claim.why.append(
+            "A law only orders the priority queue. In our model the queue decides who picks "
+            "a formation vertex first and who moves first in a routing conflict; with the "
+            "paper's geometry (every robot starts on the left edge, tasks to the right) the "
+            "order changes which robot takes which vertex but hardly the total path, so "
+            "energy moves little between laws. Conflict counts move more, because the "
+            "queue decides how many robots find their nearest vertex already taken."
+        )
+    if any(v == SUPPORTED for v in verdicts):
+        claim.why.append(
+            "Where the low-energy laws win, it is through conflicts: a queue sorted by "
+            "rising battery puts the robots that are short of energy (and, in these layouts, "
+            "often nearer the tasks) first, so fewer later robots are overruled."
+        )
+    return claim
+
+
+def claim_cata(res: Results) -> Claim:
+    claim = Claim(
+        "cata",
+        "the distance matrix beats CATA_U on conflicts and energy",
+        "paper §Static (Low_E vs CATA_U) and §Impact of priority laws (task orders)",
+    )
+    verdicts: list[str] = []
+    same_trace = 0
+    pairs = 0
+    summary: list[str] = []
+    comparisons: list[tuple[str, dict[str, Any], dict[str, Any]]] = []
+    for exp in ("static", "laws"):
+        if exp in res.experiments:
+            comparisons.append(
+                (exp, {"law": "Low_E", "formation": "distance-matrix"}, {"formation": "cata-u"})
+            )
+    if "task-order" in res.experiments:
+        for c in res.experiments["task-order"]["cells"]:
+            if c["axes"].get("formation") == "cata-u":
+                order = c["axes"].get("task_order")
+                comparisons.append(
+                    (
+                        "task-order",
+                        {"task_order": order, "formation": "distance-matrix"},
+                        {"task_order": order, "formation": "cata-u"},
+                    )
+                )
+    for exp, ours, theirs in comparisons:
+        if res.find_cell(exp, ours) is None:
+            ours = {k: v for k, v in ours.items() if k != "formation"}
+        for metric in KEY_METRICS:
+            c = compare(res, exp, ours, theirs, metric)
+            if c is None or c.pairs == 0:
+                continue
+            claim.details.append(f"{exp}, {metric}: {c.line()}")
+            verdicts.append(c.verdict)
+            if metric == "conflicts.total":
+                summary.append(f"{exp} {c.lower} {c.a.mean:.4g} vs {c.higher} {c.b.mean:.4g}")
+        cmp_trace = compare(res, exp, ours, theirs, "ticks")
+        if cmp_trace is not None:
+            a_cell, b_cell = res.find_cell(exp, ours), res.find_cell(exp, theirs)
+            assert a_cell is not None and b_cell is not None
+            sa = _digests(res, exp, a_cell["index"])
+            sb = _digests(res, exp, b_cell["index"])
+            common = set(sa) & set(sb)
+            pairs += len(common)
+            same_trace += sum(1 for s in common if sa[s] == sb[s])
+    claim.verdict = overall(verdicts)
+    claim.measured = "conflicts: " + "; ".join(summary[:3]) + (" …" if len(summary) > 3 else "")
+    if pairs:
+        claim.measured += f"; identical runs (same trace digest) in {same_trace}/{pairs} pairs"
+    if pairs and same_trace:
+        claim.why.append(
+            f"In {same_trace} of {pairs} paired trials CATA_U and the distance matrix produced "
+            "the very same run (equal trace digests). CATA_U's reward b = V·exp(−d/L) falls "
+            "strictly with distance, so its argmax is the distance matrix's argmin; the two "
+            "differ only when the collision-cone penalty (w = 0.5) flips a robot's choice, "
+            "and with every robot approaching its task from the same side the cones rarely "
+            "flip the ranking. Both then run through the same negotiation, which is how the "
+            "paper fed CATA_U's utility matrix into SASS."
+        )
+    if claim.verdict != SUPPORTED and verdicts:
+        claim.why.append(
+            "The paper's explanation (CATA_U resolves conflicts only at routing) does not "
+            "apply to our CATA_U: it is a formation planner inside the same negotiation, so "
+            "both variants share the selection, the agreement and the routing."
+        )
+    return claim
+
+
+def _digests(res: Results, experiment: str, cell: int) -> dict[int, str]:
+    return {
+        int(r["seed"]): str(r.get("trace_sha256"))
+        for r in res.rows_of(experiment, cell)
+        if r.get("trace_sha256")
+    }
+
+
+def claim_scale(res: Results) -> Claim:
+    claim = Claim(
+        "scale",
+        "conflicts and the share of communication energy rise with scale",
+        "paper §Scalability and complexity (R5+T1 … R20+T4)",
+    )
+    exp = res.experiments.get("scale")
+    if exp is None:
+        return claim
+    from scipy.stats import spearmanr
+
+    verdicts = []
+    parts = []
+    for metric in (
+        "conflicts.total",
+        "routing_waits",
+        "energy.communication_share",
+        "energy.communication_per_task",
+    ):
+        xs: list[float] = []
+        ys: list[float] = []
+        means = []
+        for k, c in enumerate(exp["cells"]):
+            vals = res.values("scale", c["index"], metric)
+            xs.extend([float(k)] * len(vals))
+            ys.extend(vals)
+            means.append(f"{c['label']} {stat(vals)}")
+        if len(set(ys)) < 2:
+            continue
+        rho, p = spearmanr(xs, ys)
+        rho, p = float(rho), float(p)
+        if metric in ("conflicts.total", "energy.communication_share"):
+            verdicts.append(
+                SUPPORTED
+                if rho > 0 and p < ALPHA
+                else CONTRADICTED
+                if rho < 0 and p < ALPHA
+                else "no significant trend"
+            )
+            parts.append(f"{metric} ρ = {rho:+.2f}")
+        claim.details.append(
+            f"{metric}: {'; '.join(means)} — Spearman ρ = {rho:+.2f}, p = {p:.3g}"
+            + ("" if metric in ("conflicts.total", "energy.communication_share") else " (context)")
+        )
+    claim.verdict = overall(verdicts)
+    claim.measured = ", ".join(parts)
+    if claim.verdict != SUPPORTED:
+        claim.why.append(
+            "The four scales are four different layouts (start positions and tasks from the "
+            "authors' files), not one layout grown: a single 200-px task for five robots "
+            "spread over the full canvas height makes more routing conflicts per robot than "
+            "two tasks for ten. Our DCM rounds cost every participant 0.01 % per round, and "
+            "rounds grow with the graph's eccentricity (1 in the fully connected graph), not "
+            "with the number of robots, so the communication share stays nearly flat."
+        )
+    return claim
+
+
+def claim_third(res: Results) -> Claim:
+    claim = Claim(
+        "third",
+        "negotiation costs about a third of the energy in the static case",
+        "paper §Static (Fig. energy with and without negotiation cost)",
+    )
+    exp = res.experiments.get("static")
+    if exp is None:
+        return claim
+    shares = []
+    per_tick: list[float] = []
+    for c in exp["cells"]:
+        s = res.stat("static", c["index"], "energy.communication_share")
+        shares.append(s.mean)
+        claim.details.append(f"{c['label']}: communication share {s}")
+        rounds = res.values("static", c["index"], "comm.robot_rounds")
+        ticks = res.values("static", c["index"], "ticks")
+        if rounds and ticks:
+            per_tick.extend(r / (20 * t) for r, t in zip(rounds, ticks, strict=False) if t)
+    if not shares:
+        return claim
+    mean = sum(shares) / len(shares)
+    claim.measured = (
+        f"communication share {100 * mean:.1f} % of the energy consumed (mean over cells)"
+    )
+    claim.verdict = SUPPORTED if 0.25 <= mean <= 0.42 else NOT_SUPPORTED
+    if claim.verdict != SUPPORTED:
+        rate = f"{sum(per_tick) / len(per_tick):.3f}" if per_tick else "n/a"
+        claim.why.append(
+            "We charge 0.01 % per DCM round per participating robot and count rounds exactly "
+            "(SPEC §2). A robot took part in "
+            f"{rate} rounds per tick on average, against 0.04 % per tick standing still and "
+            "0.1 % per step moving, so communication stays a few per cent of the total. The "
+            "authors' code charged 0.01 % for every resend of a blocking broadcast loop, a "
+            "wall-clock artefact that grows with the time robots wait for each other; for "
+            "communication to reach a third of the energy a robot would have to pay for about "
+            "two rounds on every tick of the run."
+        )
+    return claim
+
+
+def claim_dynamic(res: Results) -> Claim:
+    claim = Claim(
+        "dynamic",
+        "handling conflicts costs energy in dynamic task assignment (Table II: more battery "
+        "consumed with conflict handling than without)",
+        "paper §Dynamic multi-task assignments, Table II and Fig. total battery level",
+    )
+    exp = res.experiments.get("dynamic")
+    if exp is None:
+        return claim
+    verdicts = []
+    parts = []
+    for style in ("dynamic-1-1-1", "dynamic-1-2", "dynamic-2-1"):
+        with_c = _find_style(res, style, "T+Low_E", True)
+        without = _find_style(res, style, "T+Low_E", False)
+        if with_c is None or without is None:
+            continue
+        c = compare(res, "dynamic", without, with_c, "consumed.mean")
+        if c is None or c.pairs == 0:
+            continue
+        claim.details.append(f"{_style(style)}, consumed.mean: {c.line()}")
+        verdicts.append(c.verdict)
+        parts.append(f"{_style(style)} {c.b.mean:.1f} with vs {c.a.mean:.1f} without")
+        e = compare(res, "dynamic", without, with_c, "energy.communication")
+        if e is not None and e.pairs:
+            claim.details.append(f"{_style(style)}, energy.communication: {e.line()}")
+    claim.verdict = overall(verdicts)
+    claim.measured = "consumed per robot (mean): " + "; ".join(parts)
+    if claim.verdict != SUPPORTED and verdicts:
+        claim.why.append(
+            "Without conflict handling our robots skip only the routing negotiation (no "
+            "route exchange; they yield by a fixed keep-right convention and the safety "
+            "guard): they still negotiate selection and formation, and communication is a "
+            "small share of the energy (see the one-third claim), so removing it saves "
+            "little. A run that ends on the tick limit or with every robot dead consumes "
+            "what the clock allows, which hides the difference."
+        )
+    return claim
+
+
+def _style(stem: str) -> str:
+    return stem.removeprefix("dynamic-").replace("-", "+")
+
+
+def _find_style(res: Results, stem: str, law: str, conflict: bool) -> dict[str, Any] | None:
+    exp = res.experiments.get("dynamic")
+    if exp is None:
+        return None
+    for c in exp["cells"]:
+        ax = c["axes"]
+        if (
+            Path(str(ax.get("scenario", ""))).stem == stem
+            and ax.get("law") == law
+            and ax.get("conflict_handling", True) is conflict
+        ):
+            return dict(ax)
+    return None
+
+
+CLAIMS: tuple[Callable[[Results], Claim], ...] = (
+    claim_laws,
+    claim_cata,
+    claim_scale,
+    claim_third,
+    claim_dynamic,
+)
+
+
+# ----------------------------------------------------------------------------- writing
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(r) + " |" for r in rows]
+    return out
+
+
+def _table_ii(res: Results) -> list[str]:
+    lines = [
+        "## Table II: energy consumed per robot in dynamic task assignment",
+        "",
+        'The paper captions it "energy level", but the authors\' data show the figures are '
+        "the energy *consumed* per robot over the run (SPEC §7); ours are the same measure, "
+        "battery % consumed per robot, mean ± std over trials of the run's max, min and mean "
+        "over robots.",
+        "",
+    ]
+    rows = []
+    for style, law, conflict, mx, mn, mean in PAPER_TABLE_II:
+        stem = "dynamic-" + style.replace("+", "-")
+        axes = _find_style(res, stem, law, conflict)
+        cell = res.find_cell("dynamic", axes) if axes else None
+        if cell is None:
+            ours = ["not run"] * 3
+            runs = ""
+        else:
+            ours = [
+                str(res.stat("dynamic", cell["index"], m))
+                for m in ("consumed.max", "consumed.min", "consumed.mean")
+            ]
+            counts = res.status_counts("dynamic", cell["index"])
+            runs = ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
+        rows.append(
+            [
+                style,
+                law,
+                "✓" if conflict else "–",
+                f"{mx:.2f}",
+                f"{mn:.2f}",
+                f"{mean:.2f}",
+                *ours,
+                runs,
+            ]
+        )
+    lines += _table(
+        [
+            "tasks",
+            "priority",
+            "conflict",
+            "paper max",
+            "paper min",
+            "paper mean",
+            "ours max",
+            "ours min",
+            "ours mean",
+            "our runs",
+        ],
+        rows,
+    )
+    return lines
+
+
+def _experiment_tables(res: Results) -> list[str]:
+    lines = ["## Measured, per experiment", ""]
+    shown = (
+        "conflicts.total",
+        "routing_waits",
+        "energy.total",
+        "energy.communication",
+        "energy.communication_share",
+        "distance.total",
+        "consumed.mean",
+    )
+    for exp in res.suite["experiments"]:
+        if not res.rows_of(exp["name"]):
+            continue
+        metrics = [m for m in shown if m in exp["metrics"]]
+        lines += [f"### {exp['name']}: {exp['description']}", ""]
+        rows = []
+        for c in exp["cells"]:
+            counts = res.status_counts(exp["name"], c["index"])
+            rows.append(
+                [
+                    c["label"],
+                    *(str(res.stat(exp["name"], c["index"], m)) for m in metrics),
+                    ", ".join(f"{v} {k}" for k, v in sorted(counts.items())),
+                ]
+            )
+        lines += _table(["cell", *metrics, "runs"], rows)
+        figs = [
+            f"![{exp['name']} {f['name']}]({FIGURES_DIR}/{exp['name']}-{f['name']}.png)"
+            for f in exp["figures"]
+        ]
+        if figs:
+            lines += ["", *figs]
+        lines.append("")
+    return lines
+
+
+def render(res: Results) -> str:
+    claims = [evaluate(res) for evaluate in CLAIMS]
+    total = sum(len(e["cells"]) * len(e["seeds"]) for e in res.suite["experiments"])
+    statuses: dict[str, int] = {}
+    for r in res.rows:
+        statuses[r["status"]] = statuses.get(r["status"], 0) + 1
+    lines = [
+        f"# {res.suite['name']}: the paper's claims against our runs",
+        "",
+        f"Experiment file `{_rel(res.suite['path'])}`; {len(res.rows)} of {total} trials "
+        f"recorded ({', '.join(f'{v} {k}' for k, v in sorted(statuses.items()))}). "
+        "Every number is mean ± sample standard deviation over the trials (seeds); cells "
+        "of one experiment share their seeds, so seed k gives every cell the same initial "
+        "batteries.",
+        "",
+    ]
+    if res.runs:
+        lines += ["Runs into this directory:", ""]
+        for run in res.runs:
+            commit = run.get("commit") or "unknown"
+            dirty = " (with uncommitted changes)" if run.get("dirty") else ""
+            took = f", {run['elapsed_s']:.0f} s" if "elapsed_s" in run else ""
+            lines.append(
+                f"- {run.get('started', '?')}: `{run.get('command') or 'sass experiment run'}` "
+                f"— {run.get('ran', run.get('trials', '?'))} trials on the {run.get('backend')} "
+                f"backend ({run.get('workers')} workers{took}), commit `{commit[:12]}`{dirty}"
+            )
+        lines.append("")
+    lines += ["## The claims", ""]
+    lines += _table(
+        ["#", "paper claim (SPEC §7)", "what we measured", "verdict"],
+        [[str(i + 1), c.text, c.measured or "—", f"**{c.verdict}**"] for i, c in enumerate(claims)],
+    )
+    lines.append("")
+    for i, c in enumerate(claims):
+        lines += [
+            f"### {i + 1}. {c.text}",
+            "",
+            f"Source: {c.source}. Verdict: **{c.verdict}**.",
+            "",
+        ]
+        lines += [f"- {d}" for d in c.details] or [
+            "- not measured: the experiment is not in this run"
+        ]
+        if c.why:
+            lines += ["", "Why:", ""] + [f"- {w}" for w in c.why]
+        lines.append("")
+    lines += _table_ii(res)
+    lines += ["", *_experiment_tables(res)]
+    lines += [
+        "## How to read this",
+        "",
+        f"- A comparison is **{SUPPORTED}** when the claimed direction holds on average and "
+        f"the paired Wilcoxon signed-rank test over seeds gives p < {ALPHA}; "
+        f"**{CONTRADICTED}** when the opposite holds at p < {ALPHA}; otherwise there is no "
+        "significant difference (or the runs are identical). A claim is supported when all "
+        "its comparisons are, partly supported when some are.",
+        "- Conflicts (`conflicts.total`) add the stages' disagreements (selection, formation, "
+        "routing), the formation vertices a robot found taken by one ahead of it, and the "
+        "potential collisions routing detected; `routing_waits` is the authors' own count, "
+        "robot-ticks held still by routing. Energy is battery % summed over robots.",
+        "- Model choices behind the numbers are in `docs/model.md`. Metric definitions:",
+        "",
+    ]
+    lines += [f"  - `{m.name}`: {m.description} ({m.unit})" for m in METRICS.values() if m.unit]
+    lines += [
+        "",
+        f"_Generated {datetime.date.today().isoformat()} by `sass experiment report`._",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _rel(path: str) -> str:
+    from ..scenario import PROJECT_ROOT
+
+    try:
+        return str(Path(path).resolve().relative_to(PROJECT_ROOT))
+    except ValueError:
+        return path
+
+
+def write_report(directory: str | Path, *, output: str | Path | None = None) -> Path:
+    res = Results(directory)
+    path = Path(output) if output else res.directory / REPORT
+    path.write_text(render(res), encoding="utf-8")
+    return path

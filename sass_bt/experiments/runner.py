@@ -1,0 +1,182 @@
+"""Run a suite: skip the trials already stored, run the rest, keep every finished one.
+
+The output directory holds ``experiment.json`` (the suite as checked, and a log of the
+runs into it), the store ``trials.jsonl`` and the tidy table ``results.csv`` /
+``results.jsonl``. The table is rewritten at the end of every run, also an interrupted one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from ..scenario import PROJECT_ROOT
+from . import table
+from .backends import Backend
+from .spec import Suite
+from .store import TrialStore
+from .trial import ERROR
+
+SPEC_FILE = "experiment.json"
+
+
+@dataclasses.dataclass(frozen=True)
+class RunOutcome:
+    out: Path
+    total: int
+    already: int
+    ran: int
+    errors: int
+    interrupted: bool
+    elapsed_s: float
+
+    @property
+    def recorded(self) -> int:
+        return self.already + self.ran
+
+
+def git_state() -> dict[str, Any]:
+    """The commit of the code that ran, and whether the work tree had changes."""
+
+    def git(*args: str) -> str:
+        done = subprocess.run(
+            ["git", *args], cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=10
+        )
+        return done.stdout.strip() if done.returncode == 0 else ""
+
+    try:
+        commit = git("rev-parse", "HEAD")
+        dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+    except (OSError, subprocess.SubprocessError):
+        return {"commit": "", "dirty": None}
+    return {"commit": commit, "dirty": dirty if commit else None}
+
+
+def _log_run(out: Path, suite: Suite, run: dict[str, Any], *, finish: bool = False) -> None:
+    """Write the suite and the run log; ``finish`` completes the last entry of the log."""
+    path = out / SPEC_FILE
+    runs: list[dict[str, Any]] = []
+    if path.exists():
+        try:
+            old = json.loads(path.read_text(encoding="utf-8"))
+        except ValueError:
+            old = {}
+        if old.get("suite", {}).get("name") == suite.name:
+            runs = list(old.get("runs", []))
+    if finish and runs:
+        runs[-1] = {**runs[-1], **run}
+    else:
+        runs.append(run)
+    doc = {"suite": suite.describe(), "runs": runs}
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def run_suite(
+    suite: Suite,
+    out: str | Path,
+    *,
+    backend: Backend,
+    progress: bool = True,
+    retry_errors: bool = False,
+    command: str = "",
+) -> RunOutcome:
+    """Run every trial of ``suite`` that ``out`` does not hold yet; return what happened."""
+    from tqdm import tqdm
+
+    out = Path(out)
+    trials = suite.trials()
+    ids = [t.trial_id for t in trials]
+    if len(set(ids)) != len(ids):
+        raise AssertionError("two trials share an id")  # the spec forbids duplicate cells
+    start = time.perf_counter()
+    with TrialStore(out) as store:
+        records = store.records()
+
+        def pending(trial_id: str) -> bool:
+            rec = records.get(trial_id)
+            return rec is None or (retry_errors and rec.get("status") == ERROR)
+
+        todo = [t for t in trials if pending(t.trial_id)]
+        already = len(trials) - len(todo)
+        _log_run(
+            out,
+            suite,
+            {
+                "started": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+                "command": command,
+                "backend": backend.name,
+                "workers": getattr(backend, "workers", None),
+                "trials": len(todo),
+                "python": platform.python_version(),
+                "cpus": os.cpu_count(),
+                **git_state(),
+            },
+        )
+        # Trial ids are hashes: in their order, long and short trials mix and the bar's
+        # time-left estimate (mean rate so far) holds from the start.
+        todo.sort(key=lambda t: t.trial_id)
+        bar = tqdm(
+            total=len(trials),
+            initial=already,
+            desc=suite.name,
+            unit="trial",
+            smoothing=0.0,
+            disable=not progress,
+            file=sys.stderr,
+            dynamic_ncols=True,
+        )
+        ran = 0
+        new_errors = 0
+
+        def on_done(record: dict[str, Any]) -> None:
+            nonlocal ran, new_errors
+            store.append(record)
+            records[record["trial_id"]] = record
+            ran += 1
+            if record.get("status") == ERROR:
+                new_errors += 1
+                bar.set_postfix(errors=new_errors, refresh=False)
+            bar.update(1)
+
+        interrupted = False
+        try:
+            backend.run(todo, on_done)
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            bar.close()
+            table.write(
+                out,
+                table.columns(suite.axes(), suite.metrics()),
+                table.rows(trials, records, suite.axes(), suite.metrics()),
+            )
+            _log_run(
+                out,
+                suite,
+                {
+                    "elapsed_s": round(time.perf_counter() - start, 1),
+                    "ran": ran,
+                    "interrupted": interrupted,
+                },
+                finish=True,
+            )
+    errors = sum(1 for t in trials if records.get(t.trial_id, {}).get("status") == ERROR)
+    return RunOutcome(
+        out=out,
+        total=len(trials),
+        already=already,
+        ran=ran,
+        errors=errors,
+        interrupted=interrupted,
+        elapsed_s=time.perf_counter() - start,
+    )

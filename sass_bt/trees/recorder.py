@@ -1,0 +1,147 @@
+"""Record every node's status over a run, to colour tree diagrams by status at a tick.
+
+Only changes are kept: a robot's node that stays RUNNING for a thousand ticks costs one
+entry. Nodes are keyed by the stable instance path :func:`loader.build_tree` gives them
+(``Robot/tick/needs/teaming/...``), the same path the renderers use, so a recording made
+with one build of a tree file colours any rendering of that file.
+
+File layout (gzip JSON)::
+
+    {"format": 1, "statuses": ["INVALID", "RUNNING", "SUCCESS", "FAILURE"],
+     "robots": {"3": {"paths": [...], "changes": [[tick, path_index, status_index], ...]}}}
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import py_trees
+
+from ..errors import SassError
+from .loader import tree_path
+
+FILE_NAME = "tree_status.json.gz"
+FORMAT = 1
+STATUSES = ("INVALID", "RUNNING", "SUCCESS", "FAILURE")
+_INDEX = {py_trees.common.Status(s): i for i, s in enumerate(STATUSES)}
+
+
+def node_paths(
+    root: py_trees.behaviour.Behaviour,
+) -> list[tuple[str, py_trees.behaviour.Behaviour]]:
+    """(path, node) for every node, pre-order; paths from the builder, else from names."""
+    out: list[tuple[str, py_trees.behaviour.Behaviour]] = []
+
+    def walk(node: py_trees.behaviour.Behaviour, parent: str) -> None:
+        path = tree_path(node) or (f"{parent}/{node.name}" if parent else node.name)
+        out.append((path, node))
+        for child in node.children:
+            walk(child, path)
+
+    walk(root, "")
+    return out
+
+
+class StatusRecorder:
+    """Snapshots of node statuses of the robots' trees, one per simulation tick.
+
+    ``roots[k]`` is the tree of robot ``k + 1`` (as :attr:`Simulation.trees`); ``robots``
+    limits the recording to those robot ids.
+    """
+
+    def __init__(
+        self,
+        roots: list[py_trees.behaviour.Behaviour],
+        robots: Sequence[int] | None = None,
+    ) -> None:
+        wanted = set(robots) if robots is not None else None
+        self._robots: list[tuple[int, list[py_trees.behaviour.Behaviour], list[int]]] = []
+        self._paths: dict[int, list[str]] = {}
+        self._changes: dict[int, list[list[int]]] = {}
+        for k, root in enumerate(roots):
+            rid = k + 1
+            if wanted is not None and rid not in wanted:
+                continue
+            pairs = node_paths(root)
+            self._paths[rid] = [p for p, _ in pairs]
+            self._changes[rid] = []
+            self._robots.append((rid, [n for _, n in pairs], [-1] * len(pairs)))
+
+    def snapshot(self, tick: int) -> None:
+        """Record every status that changed since the last snapshot."""
+        index = _INDEX
+        for rid, nodes, last in self._robots:
+            changes = self._changes[rid]
+            for i, node in enumerate(nodes):
+                s = index[node.status]
+                if s != last[i]:
+                    last[i] = s
+                    changes.append([tick, i, s])
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT,
+            "statuses": list(STATUSES),
+            "robots": {
+                str(rid): {"paths": self._paths[rid], "changes": self._changes[rid]}
+                for rid, _, _ in self._robots
+            },
+        }
+
+    def write(self, path: str | Path) -> None:
+        """Write the recording as gzip JSON (conventionally ``tree_status.json.gz``)."""
+        data = json.dumps(self.to_json(), separators=(",", ":")).encode()
+        with gzip.open(path, "wb", compresslevel=6) as fh:
+            fh.write(data)
+
+
+def read_recording(path: str | Path) -> dict[str, Any]:
+    p = Path(path)
+    if p.is_dir():
+        p = p / FILE_NAME
+    try:
+        with gzip.open(p, "rb") as fh:
+            data = json.loads(fh.read().decode())
+    except FileNotFoundError:
+        raise SassError(
+            "no recorded tree statuses",
+            file=str(p),
+            fix=f"the run must write {FILE_NAME} (a StatusRecorder) into its --out directory",
+        ) from None
+    except (OSError, ValueError) as exc:
+        raise SassError(f"not a tree status recording: {exc}", file=str(p)) from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise SassError(f"unsupported recording format {data.get('format')!r}", file=str(p))
+    return data
+
+
+def load_statuses(path: str | Path, robot: int, tick: int) -> dict[str, str]:
+    """Each node's status (``SUCCESS``...) of robot ``robot`` at the end of tick ``tick``.
+
+    ``path`` is the recording or the run directory holding :data:`FILE_NAME`.
+    """
+    data = read_recording(path)
+    robots = data["robots"]
+    entry = robots.get(str(robot))
+    if entry is None:
+        known = ", ".join(sorted(robots, key=int)) or "none"
+        raise SassError(f"robot {robot} was not recorded", file=str(path), fix=f"recorded: {known}")
+    names = data["statuses"]
+    paths = entry["paths"]
+    changes = entry["changes"]
+    if changes and tick < changes[0][0]:
+        raise SassError(
+            f"tick {tick} is before the recording starts (tick {changes[0][0]})",
+            file=str(path),
+            fix=f"use a tick from {changes[0][0]} to {changes[-1][0]} or later",
+        )
+    state = ["INVALID"] * len(paths)
+    for t, i, s in changes:
+        if t > tick:
+            break
+        state[i] = names[s]
+    return dict(zip(paths, state, strict=True))

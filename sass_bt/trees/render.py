@@ -1,0 +1,598 @@
+"""Tree diagrams: ascii, unicode, Mermaid, Graphviz dot, SVG and PNG.
+
+Every renderer is a pure function of a :class:`TreeDocument`: it draws the main tree with its
+subtrees expanded in place (a SubTree node, then the subtree's root below it), then any tree
+the main tree does not use. Literal ports are part of a node's label; ``blackboard=True``
+adds every port's blackboard key and, in the graph formats, the data flow between nodes
+through those keys. ``statuses`` (instance path -> ``SUCCESS``/``FAILURE``/``RUNNING``/
+``INVALID``, see :mod:`.recorder`) colours each node by its status at one tick of a run.
+
+SVG comes from Graphviz ``dot`` when it is installed, else from a built-in layered layout;
+PNG needs Graphviz.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import shutil
+import subprocess
+import time
+from collections.abc import Iterator
+from typing import Any
+from xml.sax.saxutils import escape
+
+from ..errors import SassError
+from . import catalogue, loader
+from .loader import Const, Instance, NodeSpec, TreeDocument
+
+FORMATS = ("ascii", "unicode", "mermaid", "dot", "svg", "png")
+STATUSES = ("SUCCESS", "FAILURE", "RUNNING", "INVALID")
+GRAPHVIZ_HINT = (
+    "install Graphviz: 'apt-get install -y graphviz' (Debian/Ubuntu), 'brew install graphviz' "
+    "(macOS) or 'conda install -c conda-forge graphviz'"
+)
+
+_KIND_FILL = {
+    "control": "#dbe9f6",
+    "decorator": "#e8def8",
+    "action": "#ffffff",
+    "condition": "#fff4d6",
+    "subtree": "#e2f0d9",
+    "unknown": "#eeeeee",
+}
+_STATUS_FILL = {
+    "SUCCESS": "#9be29b",
+    "FAILURE": "#f4a6a6",
+    "RUNNING": "#ffd966",
+    "INVALID": "#e0e0e0",
+}
+_KEY_FILL = "#f7f7f7"
+
+
+# ----------------------------------------------------------------------------- the view
+
+
+@dataclasses.dataclass(frozen=True)
+class _Row:
+    """One node as every renderer sees it."""
+
+    inst: Instance
+    depth: int
+    kind: str
+    level: str | None
+    """The need a NeedsPriority child serves."""
+    last: tuple[bool, ...]
+    """For each ancestor level (and this one): is it the last child?"""
+
+    @property
+    def spec(self) -> NodeSpec:
+        return self.inst.spec
+
+
+def _kinds() -> dict[str, str]:
+    cat = catalogue.catalogue()
+    return {name: entry.kind for name, entry in cat.items()}
+
+
+def roots(doc: TreeDocument) -> list[Instance]:
+    """The main tree expanded, then each tree the main tree does not use."""
+    main = loader.expand(doc, namespace="/")
+    used = {i.spec.tree for i in main.iterate() if i.spec.type == "SubTree"}
+    used.add(doc.main)
+    extra = [loader.expand(doc, namespace="/", tree=t) for t in doc.trees if t not in used]
+    return [main, *extra]
+
+
+def _rows(doc: TreeDocument) -> Iterator[tuple[str, list[_Row]]]:
+    from ..needs import LEVELS
+
+    kinds = _kinds()
+
+    def walk(
+        inst: Instance, depth: int, level: str | None, last: tuple[bool, ...]
+    ) -> Iterator[_Row]:
+        spec = inst.spec
+        kind = "subtree" if spec.type == "SubTree" else kinds.get(spec.type, "unknown")
+        yield _Row(inst, depth, kind, level, last)
+        n = len(inst.children)
+        for i, child in enumerate(inst.children):
+            lvl = LEVELS[i] if spec.type == "NeedsPriority" and i < len(LEVELS) else None
+            yield from walk(child, depth + 1, lvl, (*last, i == n - 1))
+
+    for root in roots(doc):
+        tree = root.path.split("/", 1)[0]
+        yield tree, list(walk(root, 0, None, (True,)))
+
+
+def type_label(spec: NodeSpec) -> str:
+    """``Sequence memory=false``, ``HoldPosition stage=basic``, ``SubTree Selection``."""
+    if spec.type == "SubTree":
+        return f"SubTree {spec.tree}"
+    extra = [f"{k}={catalogue.format_literal(v)}" for k, v in spec.params.items()]
+    extra += [
+        f"{k}={catalogue.format_literal(v)}"
+        for k, v in spec.ports.items()
+        if not loader.is_reference(v)
+    ]
+    return " ".join([spec.type, *extra])
+
+
+def _bound(b: loader.Binding) -> str:
+    return f"= {catalogue.format_literal(b.value)}" if isinstance(b, Const) else b
+
+
+def _port_lines(row: _Row, directions: dict[tuple[str, str], str]) -> list[tuple[str, str, str]]:
+    """(direction, port, key or literal) for each port the node binds to a key."""
+    out: list[tuple[str, str, str]] = []
+    spec = row.spec
+    for port, b in row.inst.bindings.items():
+        if spec.type != "SubTree" and not isinstance(b, str):
+            continue  # literals are in the label already
+        d = "remap" if spec.type == "SubTree" else directions.get((spec.type, port), "in")
+        out.append((d, port, _bound(b)))
+    return out
+
+
+def _directions() -> dict[tuple[str, str], str]:
+    out: dict[tuple[str, str], str] = {}
+    for name, entry in catalogue.catalogue().items():
+        for p in entry.ports:
+            out[(name, p.name)] = "in" if p.direction == "input" else "out"
+    return out
+
+
+def _status_of(row: _Row, statuses: dict[str, str] | None) -> str | None:
+    if statuses is None:
+        return None
+    path = row.inst.path
+    if row.spec.type == "SubTree" and row.inst.children:
+        path = row.inst.children[0].path
+    return statuses.get(path, "INVALID")
+
+
+# ----------------------------------------------------------------------------- text
+
+
+def render_ascii(
+    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+) -> str:
+    """The tree as plain ASCII text (``|--``, ``` `-- ```)."""
+    return _text(doc, blackboard, statuses, ("|-- ", "`-- ", "|   ", "    "))
+
+
+def render_unicode(
+    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+) -> str:
+    """The tree as text with box-drawing characters."""
+    return _text(doc, blackboard, statuses, ("├── ", "└── ", "│   ", "    "))
+
+
+def _text(
+    doc: TreeDocument,
+    blackboard: bool,
+    statuses: dict[str, str] | None,
+    glyphs: tuple[str, str, str, str],
+) -> str:
+    tee, elbow, bar, blank = glyphs
+    directions = _directions() if blackboard else {}
+    out: list[str] = []
+    for tree, rows in _rows(doc):
+        if out:
+            out.append("")
+        out.append(f"{tree}" + ("  (main)" if tree == doc.main else ""))
+        for row in rows:
+            if row.depth == 0:
+                lead, under = "", ""
+            else:
+                lead = "".join(blank if last else bar for last in row.last[1:-1])
+                lead += elbow if row.last[-1] else tee
+                under = "".join(blank if last else bar for last in row.last[1:])
+            text = f"{row.spec.name}  ({type_label(row.spec)})"
+            if row.level:
+                text += f"  [need: {row.level}]"
+            status = _status_of(row, statuses)
+            if status:
+                text += f"  <{status}>"
+            out.append(f"{lead}{text}")
+            if blackboard:
+                below = under + (bar if row.inst.children else blank)
+                for d, port, key in _port_lines(row, directions):
+                    arrow = "<-" if d in ("in", "remap") else "->"
+                    out.append(f"{below}{d:<5} {port} {arrow} {key}".rstrip())
+    return "\n".join(out) + "\n"
+
+
+# ----------------------------------------------------------------------------- mermaid
+
+
+_MERMAID_SHAPES = {
+    "control": ('["', '"]'),
+    "decorator": ('[/"', '"\\]'),
+    "action": ('("', '")'),
+    "condition": ('(["', '"])'),
+    "subtree": ('[["', '"]]'),
+    "unknown": ('["', '"]'),
+}
+
+
+def _mermaid_text(text: str) -> str:
+    return (
+        text.replace("&", "#amp;").replace('"', "#quot;").replace("<", "#lt;").replace(">", "#gt;")
+    )
+
+
+def render_mermaid(
+    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+) -> str:
+    """A Mermaid flowchart: paste it into Markdown inside a ```` ```mermaid ```` fence."""
+    directions = _directions() if blackboard else {}
+    lines = ["flowchart TD"]
+    edges: list[str] = []
+    flow: list[str] = []
+    keys: dict[str, str] = {}
+    classes: dict[str, list[str]] = {}
+    ids: dict[str, str] = {}
+    n = 0
+    for tree, rows in _rows(doc):
+        parents: list[str] = []
+        for row in rows:
+            nid = f"n{n}"
+            n += 1
+            ids[row.inst.path] = nid
+            del parents[row.depth :]
+            label = f"{row.spec.name}<br/>{_mermaid_text(type_label(row.spec))}"
+            if row.depth == 0 and tree != doc.main:
+                label = f"{_mermaid_text(tree)}: {label}"
+            a, b = _MERMAID_SHAPES.get(row.kind, _MERMAID_SHAPES["unknown"])
+            lines.append(f"    {nid}{a}{label}{b}")
+            if parents:
+                tag = f"|{row.level}|" if row.level else ""
+                edges.append(f"    {parents[-1]} -->{tag} {nid}")
+            parents.append(nid)
+            status = _status_of(row, statuses)
+            classes.setdefault(status.lower() if status else row.kind, []).append(nid)
+            if blackboard:
+                for d, _port, key in _port_lines(row, directions):
+                    if d == "remap" or key.startswith("="):
+                        continue
+                    if key not in keys:
+                        keys[key] = f"k{len(keys)}"
+                        lines.append(f'    {keys[key]}[("{_mermaid_text(key)}")]')
+                    if d == "in":
+                        flow.append(f"    {keys[key]} -.-> {nid}")
+                    else:
+                        flow.append(f"    {nid} -.-> {keys[key]}")
+    lines += edges + flow
+    for kind, fill in _KIND_FILL.items():
+        lines.append(f"    classDef {kind} fill:{fill},stroke:#555")
+    if statuses is not None:
+        for status, fill in _STATUS_FILL.items():
+            lines.append(f"    classDef {status.lower()} fill:{fill},stroke:#555")
+    if keys:
+        lines.append(f"    classDef key fill:{_KEY_FILL},stroke:#999,stroke-dasharray:3")
+        classes["key"] = list(keys.values())
+    for cls, members in classes.items():
+        lines.append(f"    class {','.join(members)} {cls}")
+    return "\n".join(lines) + "\n"
+
+
+# ----------------------------------------------------------------------------- dot
+
+_DOT_SHAPES = {
+    "control": "box",
+    "decorator": "hexagon",
+    "action": "box",
+    "condition": "ellipse",
+    "subtree": "component",
+    "unknown": "box",
+}
+
+
+def _dot_text(text: str) -> str:
+    return text.replace("\\", "\\\\").replace('"', '\\"')
+
+
+def render_dot(
+    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+) -> str:
+    """Graphviz dot text (``dot -Tsvg`` draws it)."""
+    directions = _directions() if blackboard else {}
+    out = [
+        f'digraph "{_dot_text(doc.main)}" {{',
+        "  rankdir=TB;",
+        "  ordering=out;",
+        '  node [fontname="Helvetica", fontsize=10, style="filled", penwidth=0.8];',
+        '  edge [fontname="Helvetica", fontsize=8, arrowsize=0.6, color="#555555"];',
+    ]
+    keys: dict[str, str] = {}
+    flow: list[str] = []
+    n = 0
+    for tree, rows in _rows(doc):
+        parents: list[str] = []
+        for row in rows:
+            nid = f"n{n}"
+            n += 1
+            del parents[row.depth :]
+            label = f"{row.spec.name}\\n{_dot_text(type_label(row.spec))}"
+            if row.depth == 0 and tree != doc.main:
+                label = f"{_dot_text(tree)}: {label}"
+            status = _status_of(row, statuses)
+            fill = _STATUS_FILL[status] if status else _KIND_FILL.get(row.kind, "#eeeeee")
+            style = "filled,rounded" if row.kind in ("control", "action") else "filled"
+            if row.kind == "control":
+                style += ",bold"
+            out.append(
+                f'  {nid} [label="{label}", shape={_DOT_SHAPES.get(row.kind, "box")}, '
+                f'style="{style}", fillcolor="{fill}"];'
+            )
+            if parents:
+                tag = f' [label="{row.level}"]' if row.level else ""
+                out.append(f"  {parents[-1]} -> {nid}{tag};")
+            parents.append(nid)
+            if blackboard:
+                for d, _port, key in _port_lines(row, directions):
+                    if d == "remap" or key.startswith("="):
+                        continue
+                    if key not in keys:
+                        keys[key] = f"k{len(keys)}"
+                        out.append(
+                            f'  {keys[key]} [label="{_dot_text(key)}", shape=cylinder, '
+                            f'fontsize=8, fillcolor="{_KEY_FILL}", color="#999999"];'
+                        )
+                    if d == "in":
+                        flow.append(
+                            f'  {keys[key]} -> {nid} [style=dashed, color="#3b7dd8", '
+                            "constraint=false];"
+                        )
+                    else:
+                        flow.append(
+                            f'  {nid} -> {keys[key]} [style=dashed, color="#d8843b", '
+                            "constraint=false];"
+                        )
+    if keys:
+        out.append(f"  {{rank=sink; {'; '.join(keys.values())};}}")
+    out += flow
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+# ----------------------------------------------------------------------------- svg / png
+
+
+def has_graphviz() -> bool:
+    return shutil.which("dot") is not None
+
+
+def _graphviz(dot: str, fmt: str) -> bytes:
+    exe = shutil.which("dot")
+    if exe is None:
+        raise SassError(f"{fmt} needs Graphviz's 'dot', which is not installed", fix=GRAPHVIZ_HINT)
+    done = subprocess.run([exe, f"-T{fmt}"], input=dot.encode(), capture_output=True, check=False)
+    if done.returncode != 0:
+        raise SassError(f"Graphviz failed: {done.stderr.decode(errors='replace').strip()}")
+    return done.stdout
+
+
+def render_svg(
+    doc: TreeDocument,
+    *,
+    blackboard: bool = False,
+    statuses: dict[str, str] | None = None,
+    engine: str = "auto",
+) -> str:
+    """SVG by Graphviz (``engine="graphviz"``) or the built-in layout (``"builtin"``);
+    ``"auto"`` takes Graphviz when it is installed."""
+    if engine not in ("auto", "graphviz", "builtin"):
+        raise SassError(f"unknown SVG engine '{engine}'", fix="use auto, graphviz or builtin")
+    if engine == "graphviz" or (engine == "auto" and has_graphviz()):
+        dot = render_dot(doc, blackboard=blackboard, statuses=statuses)
+        return _graphviz(dot, "svg").decode()
+    return render_svg_builtin(doc, blackboard=blackboard, statuses=statuses)
+
+
+def render_png(
+    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+) -> bytes:
+    """PNG by Graphviz."""
+    return _graphviz(render_dot(doc, blackboard=blackboard, statuses=statuses), "png")
+
+
+_CHAR_W = 6.6
+_LINE_H = 14.0
+_PAD_X = 8.0
+_PAD_Y = 6.0
+_GAP_X = 14.0
+_GAP_Y = 36.0
+
+
+def render_svg_builtin(
+    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+) -> str:
+    """SVG from a layered tree layout in pure Python (no Graphviz): linear in the nodes."""
+    directions = _directions() if blackboard else {}
+    boxes: list[dict[str, Any]] = []
+    offset_x = 0.0
+    for tree, rows in _rows(doc):
+        nodes: list[dict[str, Any]] = []
+        stack: list[dict[str, Any]] = []
+        for row in rows:
+            texts = [row.spec.name, type_label(row.spec)]
+            if row.depth == 0 and tree != doc.main:
+                texts[0] = f"{tree}: {texts[0]}"
+            if row.level:
+                texts.append(f"need: {row.level}")
+            if blackboard:
+                for d, port, key in _port_lines(row, directions):
+                    arrow = "<-" if d in ("in", "remap") else "->"
+                    texts.append(f"{d} {port} {arrow} {key}")
+            w = max(len(t) for t in texts) * _CHAR_W + 2 * _PAD_X
+            h = len(texts) * _LINE_H + 2 * _PAD_Y
+            box = {"row": row, "texts": texts, "w": w, "h": h, "kids": [], "status": None}
+            box["status"] = _status_of(row, statuses)
+            del stack[row.depth :]
+            if stack:
+                stack[-1]["kids"].append(box)
+            stack.append(box)
+            nodes.append(box)
+        root = nodes[0]
+        _measure(root)
+        _place(root, offset_x, 0.0, _level_heights(root))
+        offset_x += root["band"] + 3 * _GAP_X
+        boxes += nodes
+    width = max((b["x"] + b["w"] / 2 for b in boxes), default=0.0) + _GAP_X
+    height = max((b["y"] + b["h"] for b in boxes), default=0.0) + _GAP_X
+    out = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" height="{height:.0f}" '
+        f'viewBox="-{_GAP_X} -{_GAP_X} {width + _GAP_X:.0f} {height + _GAP_X:.0f}" '
+        'font-family="Helvetica, Arial, sans-serif" font-size="11">',
+        f"<title>{escape(doc.main)}</title>",
+    ]
+    for b in boxes:
+        for k in b["kids"]:
+            x1, y1 = b["x"], b["y"] + b["h"]
+            x2, y2 = k["x"], k["y"]
+            ym = (y1 + y2) / 2
+            out.append(
+                f'<path d="M{x1:.1f},{y1:.1f} V{ym:.1f} H{x2:.1f} V{y2:.1f}" fill="none" '
+                'stroke="#555" stroke-width="0.8"/>'
+            )
+    for b in boxes:
+        row = b["row"]
+        fill = _STATUS_FILL[b["status"]] if b["status"] else _KIND_FILL.get(row.kind, "#eee")
+        x0, y0 = b["x"] - b["w"] / 2, b["y"]
+        rx = 8 if row.kind in ("action", "condition") else 2
+        width_attr = "1.6" if row.kind == "control" else "0.8"
+        out.append(
+            f'<g><title>{escape(row.inst.path)}</title><rect x="{x0:.1f}" y="{y0:.1f}" '
+            f'width="{b["w"]:.1f}" height="{b["h"]:.1f}" rx="{rx}" fill="{fill}" '
+            f'stroke="#555" stroke-width="{width_attr}"/>'
+        )
+        for i, text in enumerate(b["texts"]):
+            ty = y0 + _PAD_Y + (i + 0.8) * _LINE_H
+            weight = ' font-weight="bold"' if i == 0 else ""
+            size = ' font-size="9" fill="#444"' if i >= 2 else ""
+            out.append(
+                f'<text x="{b["x"]:.1f}" y="{ty:.1f}" text-anchor="middle"{weight}{size}>'
+                f"{escape(text)}</text>"
+            )
+        out.append("</g>")
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+def _measure(box: dict[str, Any]) -> None:
+    """Each subtree's band width: its own box or its children side by side (post-order)."""
+    order: list[dict[str, Any]] = []
+    todo = [box]
+    while todo:
+        b = todo.pop()
+        order.append(b)
+        todo.extend(b["kids"])
+    for b in reversed(order):
+        kids = sum(k["band"] for k in b["kids"]) + _GAP_X * max(len(b["kids"]) - 1, 0)
+        b["band"] = max(b["w"], kids)
+
+
+def _level_heights(box: dict[str, Any]) -> list[float]:
+    heights: list[float] = []
+    todo = [(box, 0)]
+    while todo:
+        b, d = todo.pop()
+        if d == len(heights):
+            heights.append(0.0)
+        heights[d] = max(heights[d], b["h"])
+        todo.extend((k, d + 1) for k in b["kids"])
+    tops = [0.0]
+    for h in heights[:-1]:
+        tops.append(tops[-1] + h + _GAP_Y)
+    return tops
+
+
+def _place(box: dict[str, Any], left: float, _top: float, tops: list[float]) -> None:
+    todo = [(box, left, 0)]
+    while todo:
+        b, x, d = todo.pop()
+        b["x"] = x + b["band"] / 2
+        b["y"] = tops[d]
+        kids_w = sum(k["band"] for k in b["kids"]) + _GAP_X * max(len(b["kids"]) - 1, 0)
+        cx = x + (b["band"] - kids_w) / 2
+        for k in b["kids"]:
+            todo.append((k, cx, d + 1))
+            cx += k["band"] + _GAP_X
+
+
+# ----------------------------------------------------------------------------- dispatch
+
+
+def render(
+    doc: TreeDocument,
+    fmt: str,
+    *,
+    blackboard: bool = False,
+    statuses: dict[str, str] | None = None,
+    engine: str = "auto",
+) -> str | bytes:
+    """Any of :data:`FORMATS`; ``png`` is bytes, the others text."""
+    kw: dict[str, Any] = {"blackboard": blackboard, "statuses": statuses}
+    if fmt == "ascii":
+        return render_ascii(doc, **kw)
+    if fmt == "unicode":
+        return render_unicode(doc, **kw)
+    if fmt == "mermaid":
+        return render_mermaid(doc, **kw)
+    if fmt == "dot":
+        return render_dot(doc, **kw)
+    if fmt == "svg":
+        return render_svg(doc, engine=engine, **kw)
+    if fmt == "png":
+        return render_png(doc, **kw)
+    raise SassError(f"unknown format '{fmt}'", fix=f"use one of {', '.join(FORMATS)}")
+
+
+# ----------------------------------------------------------------------------- benchmarks
+
+
+def synthetic_tree_document(n_nodes: int, *, branching: int = 4) -> TreeDocument:
+    """A valid document of exactly ``n_nodes`` nodes (composites over leaves), to time the
+    renderers on large trees. Node ``i`` has children ``b*i+1 .. b*i+b`` (heap order)."""
+    if n_nodes < 1:
+        raise ValueError("n_nodes must be at least 1")
+    leaves = (
+        ("Idle", {}),
+        ("MoveApart", {}),
+        ("HoldPosition", {"stage": "hold", "task": "{task}"}),
+        ("ResetNegotiation", {"level": "{level}"}),
+    )
+
+    def node(i: int, parent: str) -> NodeSpec:
+        kids = [j for j in range(branching * i + 1, branching * i + branching + 1) if j < n_nodes]
+        if not kids:
+            ntype, ports = leaves[i % len(leaves)]
+            name = f"n{i}"
+            return NodeSpec(ntype, name, f"{parent}/{name}", None, ports=dict(ports))
+        ntype = "Sequence" if (i // branching) % 2 == 0 else "Selector"
+        name = f"n{i}"
+        path = f"{parent}/{name}"
+        children = tuple(node(j, path) for j in kids)
+        return NodeSpec(ntype, name, path, None, params={"memory": True}, children=children)
+
+    root = node(0, "Synthetic")
+    return TreeDocument(path="<synthetic>", main="Synthetic", trees={"Synthetic": root}, ports={})
+
+
+def render_benchmark(n_nodes: int = 1000, *, engine: str = "auto") -> dict[str, float]:
+    """Seconds to render a synthetic tree of ``n_nodes`` nodes in each text format and SVG."""
+    doc = synthetic_tree_document(n_nodes)
+    out: dict[str, float] = {}
+    for fmt in ("ascii", "mermaid", "dot"):
+        t = time.perf_counter()
+        render(doc, fmt)
+        out[fmt] = time.perf_counter() - t
+    t = time.perf_counter()
+    render_svg(doc, engine="builtin")
+    out["svg-builtin"] = time.perf_counter() - t
+    if engine != "builtin" and has_graphviz():
+        t = time.perf_counter()
+        render_svg(doc, engine="graphviz")
+        out["svg-graphviz"] = time.perf_counter() - t
+    return out
