@@ -134,7 +134,10 @@ class CataUFormation(PlannerBase):
             ).any(axis=1)
             utility = log_reward[i] + np.where(hit, penalty, 0.0)
             conflicts += bool(taken[int(np.argmax(utility))])
-            vertex = int(np.argmax(np.where(taken, -np.inf, utility)))
+            free = np.where(taken, -np.inf, utility)
+            if not np.isfinite(free).any():  # w = 1: every free vertex is penalised away
+                free = np.where(taken, -np.inf, log_reward[i])
+            vertex = int(np.argmax(free))
             taken[vertex] = True
             assignment.append(vertex)
             goals[i] = vertices[vertex]

@@ -9,10 +9,11 @@ in use, robots holding the same data always agree.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 from .planning import RobotInfo
 
-SortKey = Callable[[RobotInfo], float]
+SortKey = Callable[[RobotInfo], Any]
 
 
 def _battery(resolution: float) -> Callable[[float], float]:
@@ -21,8 +22,19 @@ def _battery(resolution: float) -> Callable[[float], float]:
     return lambda b: float(int(b // resolution)) * resolution
 
 
-def law_keys(law: str, *, task_rank: Mapping[int, int], battery_resolution: float) -> list[SortKey]:
-    """The needs-order keys of ``law``: basic need (energy), teaming need (task priority)."""
+def law_keys(
+    law: str,
+    *,
+    task_rank: Mapping[int, int],
+    battery_resolution: float,
+    stall_patience: int = 0,
+) -> list[SortKey]:
+    """The needs-order keys of ``law``: basic need (energy), teaming need (task priority).
+
+    With ``stall_patience`` > 0 the basic need also covers time: a robot held still short of
+    its goal for that many ticks goes ahead of every robot that was not (longest first),
+    whatever the law, so that no set waits on the same head for ever.
+    """
     gauge = _battery(battery_resolution)
     last = len(task_rank) + 1
 
@@ -45,7 +57,16 @@ def law_keys(law: str, *, task_rank: Mapping[int, int], battery_resolution: floa
         "T+High_E": [task, high, ident],
         "ID": [ident],
     }
-    return table[law]
+    keys = table[law]
+    if stall_patience > 0:
+        first = keys[0]
+
+        def first_with_time(r: RobotInfo) -> Any:
+            late = -float(r.stalled) if r.stalled >= stall_patience else 0.0
+            return (late, first(r))
+
+        keys = [first_with_time, *keys[1:]]
+    return keys
 
 
 LAWS = ("Low_E", "High_E", "T+Low_E", "T+High_E", "ID")

@@ -36,6 +36,8 @@ class RobotInfo:
     capabilities: frozenset[str] = frozenset()
     task: int | None = None
     radius: float = 10.0
+    stalled: int = 0
+    """Ticks this robot has been held still short of its goal (its time need)."""
 
 
 @dataclasses.dataclass(frozen=True)

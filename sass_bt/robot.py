@@ -45,6 +45,7 @@ class RobotInterface:
             capabilities=w.capabilities[k],
             task=task or None,
             radius=float(w.radius[k]),
+            stalled=int(w.stalled[k]),
         )
 
     @property
@@ -95,6 +96,7 @@ class RobotInterface:
             sc.law,
             task_rank=self._sim.task_rank,
             battery_resolution=sc.negotiation.battery_resolution,
+            stall_patience=sc.negotiation.stall_patience,
         )
 
     # -------------------------------------------------------------- radio

@@ -37,6 +37,7 @@ class NegotiationSettings:
     battery_resolution: float = 1.0
     max_attempts: int = 6
     rounds_per_tick: int = 16
+    stall_patience: int = 20
 
 
 @dataclasses.dataclass(frozen=True)
@@ -231,6 +232,12 @@ def build_scenario(
                 "write 'name: value' lines",
             )
         planner_params[kind] = dict(values)
+    file_names = {**DEFAULT_PLANNERS, **{k: str(v) for k, v in file_planners.items()}}
+    for kind in list(planner_params):
+        if planner_map[kind] != file_names[kind]:
+            # Swapped on the command line: these parameters were written for the other one.
+            del planner_params[kind]
+    _check_planners(r, planner_map, planner_params, swapped=set(planners or ()))
 
     world = r.mapping(top.get("world"), ("world",), {"width", "height", "dt"})
     width = r.number(world.get("width", 1500.0), ("world", "width"), lo=0, strict_lo=True)
@@ -281,7 +288,7 @@ def build_scenario(
     neg_map = r.mapping(
         top.get("negotiation"),
         ("negotiation",),
-        {"battery_resolution", "max_attempts", "rounds_per_tick"},
+        {"battery_resolution", "max_attempts", "rounds_per_tick", "stall_patience"},
     )
     negotiation = NegotiationSettings(
         battery_resolution=r.number(
@@ -294,6 +301,12 @@ def build_scenario(
             neg_map.get("rounds_per_tick", 16),
             ("negotiation", "rounds_per_tick"),
             lo=2,
+            integer=True,
+        ),
+        stall_patience=r.number(
+            neg_map.get("stall_patience", 20),
+            ("negotiation", "stall_patience"),
+            lo=0,
             integer=True,
         ),
     )
@@ -323,6 +336,28 @@ def build_scenario(
         dt=dt,
         failures=failures,
     )
+
+
+def _check_planners(
+    r: _Reader, names: dict[str, str], params: dict[str, dict[str, Any]], *, swapped: set[str]
+) -> None:
+    """Build every planner once now, so a bad name or parameter is a load-time error."""
+    from . import registry
+    from .errors import PlannerError
+
+    for kind, name in names.items():
+        try:
+            registry.create(kind, name, params.get(kind))
+        except PlannerError as exc:
+            if kind in params and kind not in swapped:
+                where: tuple[str | int, ...] = ("planner_params", kind)
+            elif kind in swapped:
+                raise ScenarioError(
+                    exc.problem, place=f"--planner {kind}={name}", fix=exc.fix
+                ) from None
+            else:
+                where = ("planners", kind)
+            raise r.fail(where, exc.problem, exc.fix or "see `sass planners list`") from None
 
 
 def _positions(

@@ -239,7 +239,10 @@ def _label(planner: Any) -> str:
         return base
     changed = []
     stored = getattr(planner, "params", None)
-    for p in getattr(cls, "PARAMETERS", ()):
+    declared = getattr(cls, "PARAMETERS", ())
+    for p in declared if isinstance(declared, tuple) else ():
+        if not isinstance(p, Parameter):
+            continue
         if isinstance(stored, dict) and p.name in stored:
             value = stored[p.name]
         else:

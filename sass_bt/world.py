@@ -77,6 +77,7 @@ class World:
         self.safety_holds = 0
         self.goal = np.full((n, 2), np.nan)
         self.assigned = np.zeros(n, dtype=np.int64)  # task id per robot, 0 = none
+        self.stalled = np.zeros(n, dtype=np.int64)  # ticks held still short of the goal
         self._failures = {(f.tick, f.robot - 1) for f in scenario.failures}
 
     # ------------------------------------------------------------------ tasks
@@ -181,4 +182,8 @@ class World:
             else:
                 self._spend(k, self.costs.idle, self.ledger.idle)
         self.last_step = steps
+        has_goal = ~np.isnan(self.goal[:, 0])
+        gap = np.linalg.norm(self.position - np.nan_to_num(self.goal), axis=1)
+        off_goal = has_goal & (gap > 1e-6)
+        self.stalled = np.where(off_goal & ~moving & self.alive, self.stalled + 1, 0)
         return steps

@@ -51,12 +51,8 @@ def test_built_ins_conform_with_other_parameters(check: testing.Check) -> None:
     check()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="cata-u with w=1: when every free vertex of a robot is predicted to collide, "
-    "argmax over all -inf picks vertex 0 even if it is taken (planners/cata_u.py)",
-)
 def test_cata_u_with_the_full_penalty_assigns_each_vertex_once() -> None:
+    """With w = 1 every free vertex may be penalised away; the robot still takes a free one."""
     assert testing.failures(CataUFormation(w=1.0)) == {}
 
 
@@ -252,7 +248,20 @@ class DoubleBooking:
         (Teleport, {"valid_plan"}, "agent 1 moves 100 in one tick, more than its step 10"),
         (DoubleBooking, {"valid_plan"}, "robot 1 is in the groups of tasks 1 and 2"),
     ],
-    ids=lambda value: getattr(value, "ID", None) if isinstance(value, type) else None,
+    ids=[
+        "identity",
+        "identity-instance",
+        "mutates-input",
+        "nondeterministic",
+        "raises-on-infeasible",
+        "vertex-twice",
+        "slow",
+        "bad-declaration",
+        "anonymous",
+        "straight-routing",
+        "teleport-routing",
+        "double-booking-selection",
+    ],
 )
 def test_a_broken_planner_fails_exactly_the_checks_it_should(
     planner: Any, failed: set[str], message: str

@@ -208,7 +208,7 @@ class PlanRoute(SassBehaviour):
         "goal": Port(tuple, description="goal (x, y)"),
         "self": Port(object, description="this robot's datum"),
     }
-    OUTPUT_PORTS = {"proposal": Port(tuple, description="(datum, position, step, goal)")}
+    OUTPUT_PORTS = {"proposal": Port(tuple, description="(datum, position, step, goal, blocked)")}
 
     def update(self) -> S:
         io = self.io
@@ -217,14 +217,13 @@ class PlanRoute(SassBehaviour):
         goal = np.asarray(self.get_input("goal"), dtype=float)
         step = geometry.step_toward(pos[None, :], goal[None, :], io.step_length)[0]
         me: RobotInfo = self.get_input("self")
+        here = (float(pos[0]), float(pos[1]))
+        straight = (float(step[0]), float(step[1]))
+        # Perception: is the straight step blocked by a disc that is not routing?
+        statics = io.static_near((here,), _reach(io.radius, io.step_length))
+        blocked = not _straight_is_free((me, here, straight), (), statics)
         self._set_output(
-            "proposal",
-            (
-                me,
-                (float(pos[0]), float(pos[1])),
-                (float(step[0]), float(step[1])),
-                (float(goal[0]), float(goal[1])),
-            ),
+            "proposal", (me, here, straight, (float(goal[0]), float(goal[1])), blocked)
         )
         return S.SUCCESS
 
@@ -296,14 +295,29 @@ def _pairs(known: tuple) -> list[tuple[int, int]]:
 
 
 def _conflict_sets(known: tuple) -> tuple[tuple[int, ...], ...]:
-    """Union-Find over every potential collision among the known proposals."""
-    pairs = _pairs(known)
-    if not pairs:
-        return ()
-    ids = sorted({x for e in pairs for x in e})
+    """Union-Find over every potential collision among the known proposals.
+
+    A robot that will not take its straight step (it is in a potential collision, or a
+    static disc blocks it) may move anywhere within one step, so it is also linked to every
+    routing robot it could reach this tick: robots whose moves can interact always plan
+    together, and a plan never rests on a neighbour's straight step that will not happen.
+    """
+    ids = [p[0].id for p in known]
     index = {x: i for i, x in enumerate(ids)}
-    sets = geometry.conflict_sets(len(ids), [(index[a], index[b]) for a, b in pairs])
-    return tuple(tuple(ids[i] for i in cs.tolist()) for cs in sets)
+    pairs = [(index[a], index[b]) for a, b in _pairs(known)]
+    deviating = np.array([bool(p[4]) for p in known])
+    for a, b in pairs:
+        deviating[a] = deviating[b] = True
+    if not deviating.any():
+        return ()
+    pos = np.array([p[1] for p in known])
+    reach = 2.0 * max(p[0].radius for p in known) + 2.0 * max(float(np.hypot(*p[2])) for p in known)
+    close = geometry.potential_conflicts(pos, np.zeros_like(pos), np.full(len(pos), reach / 2))
+    links = pairs + [(a, b) for a, b in close.tolist() if deviating[a] or deviating[b]]
+    sets = [tuple(ids[i] for i in cs.tolist()) for cs in geometry.conflict_sets(len(ids), links)]
+    grouped = {m for cs in sets for m in cs}
+    sets += [(ids[i],) for i in np.flatnonzero(deviating).tolist() if ids[i] not in grouped]
+    return tuple(sets)
 
 
 class NegotiateRoute(SassBehaviour):
@@ -395,7 +409,7 @@ class ExecuteRoute(SassBehaviour):
         others = self.get_input("others")
         # The static discs near any member: every member hands the planner the same request.
         obstacles = io.static_near(tuple(p[1] for p in cset), _reach(io.radius, io.step_length))
-        if len(cset) <= 1 and _straight_is_free(cset[0], others, obstacles):
+        if len(cset) <= 1 and not cset[0][4] and _straight_is_free(cset[0], others, obstacles):
             io.command(cset[0][2])
             return S.SUCCESS
         by_id = {p[0].id: p for p in cset}

@@ -53,7 +53,7 @@ def _worker_init() -> None:
 
 
 class LocalBackend:
-    """A ``ProcessPoolExecutor`` of ``workers`` fresh (spawned) processes.
+    """A ``ProcessPoolExecutor`` of ``workers`` fresh processes.
 
     A trial that kills its worker (a segfault, ``os._exit``) breaks the pool; the trials
     that may have been running then are re-run one at a time, and the one that breaks a
@@ -78,7 +78,7 @@ class LocalBackend:
         self, trials: list[Trial], on_done: OnDone, workers: int
     ) -> tuple[list[Trial], list[Trial]]:
         """Run ``trials``; on a broken pool return (maybe running, not started) trials."""
-        context = multiprocessing.get_context("spawn")
+        context = _context()
         pool = cf.ProcessPoolExecutor(
             max_workers=min(workers, len(trials)), mp_context=context, initializer=_worker_init
         )
@@ -111,6 +111,16 @@ class LocalBackend:
         return left[:in_flight], left[in_flight:]
 
 
+def _context() -> multiprocessing.context.BaseContext:
+    """Fresh interpreters for the workers: forked from a server that imported the
+    simulator once (fast, and safe with threads in this process), or spawned."""
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(["sass_bt.simulation", "sass_bt.experiments.trial"])
+        return context
+    return multiprocessing.get_context("spawn")
+
+
 def _stop(pool: cf.ProcessPoolExecutor) -> None:
     """Cancel what has not started and end the worker processes this pool started."""
     processes = list(getattr(pool, "_processes", {}).values())
@@ -127,9 +137,16 @@ class DaskBackend:
 
     name = "dask"
 
-    def __init__(self, *, workers: int = DEFAULT_WORKERS, scheduler: str | None = None) -> None:
+    def __init__(
+        self,
+        *,
+        workers: int = DEFAULT_WORKERS,
+        scheduler: str | None = None,
+        connect_timeout: float = 20.0,
+    ) -> None:
         self.workers = workers
         self.scheduler = scheduler
+        self.connect_timeout = connect_timeout
 
     def run(self, trials: Sequence[Trial], on_done: OnDone) -> None:
         try:
@@ -142,7 +159,7 @@ class DaskBackend:
         cluster = None
         try:
             if self.scheduler:
-                client = Client(self.scheduler, timeout="20s")
+                client = Client(self.scheduler, timeout=f"{self.connect_timeout}s")
             else:
                 cluster = LocalCluster(
                     host="127.0.0.1",

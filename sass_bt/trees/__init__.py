@@ -1,5 +1,21 @@
-"""Tree files: the YAML format, its validation and the construction of py_trees trees."""
+"""Tree files: the YAML format, its validation, building py_trees trees, XML and diagrams.
 
-from .loader import NodeSpec, TreeDocument, build_tree, load_tree_file, node_types
+``model`` is the data model, ``loader`` reads and validates YAML, ``build`` expands and
+builds py_trees trees, ``xml`` speaks BehaviorTree.CPP, ``render`` draws, ``catalogue``
+lists the node types, ``recorder`` records node statuses of a run, ``cli`` is ``sass tree``.
+"""
 
-__all__ = ["NodeSpec", "TreeDocument", "build_tree", "load_tree_file", "node_types"]
+from .build import build_tree, expand, tree_path
+from .loader import check_tree_file, load_tree_file
+from .model import NodeSpec, TreeDocument, node_types
+
+__all__ = [
+    "NodeSpec",
+    "TreeDocument",
+    "build_tree",
+    "check_tree_file",
+    "expand",
+    "load_tree_file",
+    "node_types",
+    "tree_path",
+]

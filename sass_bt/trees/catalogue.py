@@ -12,7 +12,7 @@ from typing import Any
 
 from py_trees.ports import PortInformation
 
-from . import loader
+from . import model
 
 KINDS = ("action", "condition", "control", "decorator")
 
@@ -89,9 +89,9 @@ def format_literal(value: Any) -> str:
 
 
 def kind_of(name: str, cls: Any) -> str:
-    if loader.is_composite(cls):
+    if model.is_composite(cls):
         return "control"
-    if loader.is_decorator(cls):
+    if model.is_decorator(cls):
         return "decorator"
     if name.startswith(("Is", "Has")):
         return "condition"
@@ -100,7 +100,7 @@ def kind_of(name: str, cls: Any) -> str:
 
 def describe(name: str, cls: Any) -> NodeTypeDoc:
     ports: list[PortDoc] = []
-    if loader.is_ports_class(cls):
+    if model.is_ports_class(cls):
         for direction, table in (("input", cls.INPUT_PORTS), ("output", cls.OUTPUT_PORTS)):
             for pname, info in table.items():
                 assert isinstance(info, PortInformation)
@@ -115,8 +115,8 @@ def describe(name: str, cls: Any) -> NodeTypeDoc:
                     )
                 )
     params = tuple(
-        ParamDoc(p, t.__name__, p in loader.REQUIRED_PARAMS.get(name, ()))
-        for p, t in loader.CONTROL_PARAMS.get(name, {}).items()
+        ParamDoc(p, t.__name__, p in model.REQUIRED_PARAMS.get(name, ()))
+        for p, t in model.CONTROL_PARAMS.get(name, {}).items()
     )
     text = getattr(cls, "DESCRIPTION", "") or _CONTROL_DESCRIPTIONS.get(name, "")
     if not text:
@@ -129,7 +129,7 @@ def describe(name: str, cls: Any) -> NodeTypeDoc:
         ports=tuple(ports),
         params=params,
         module=cls.__module__,
-        planner_kind=loader.planner_kind(name, cls)
+        planner_kind=model.planner_kind(name, cls)
         if any(p.name == "planner" for p in ports)
         else None,
     )
@@ -147,7 +147,7 @@ def planner_ids(kind: str) -> list[str]:
 
 def catalogue() -> dict[str, NodeTypeDoc]:
     """Every node type a tree file may name, by name (sorted), plus ``SubTree``."""
-    types = loader.node_types()
+    types = model.node_types()
     return {name: describe(name, types[name]) for name in sorted(types)}
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import SassError, TreeError
-from . import catalogue, loader, recorder, render, writer, xml
+from . import catalogue, loader, model, recorder, render, writer, xml
 
 _SUFFIX_FORMATS = {
     ".txt": "ascii",
@@ -78,7 +78,7 @@ def register(subparsers: Any) -> None:
     n.set_defaults(func=cmd_nodes)
 
 
-def load_any(path: str) -> loader.TreeDocument:
+def load_any(path: str) -> model.TreeDocument:
     """A YAML tree file, or BT.CPP XML by its ``.xml`` suffix."""
     if Path(path).suffix.lower() == ".xml":
         return xml.import_xml(path)

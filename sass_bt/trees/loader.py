@@ -1,4 +1,4 @@
-"""Load a YAML tree file, validate it completely, and build py_trees trees from it.
+"""Load a YAML tree file and validate it completely, at load time.
 
 Every error is found at load time, never at the first tick, and names the file, the line
 and the node path (``Tree/root/child``). :func:`check_tree_file` collects every error of a
@@ -8,149 +8,51 @@ file; :func:`load_tree_file` raises the first. See ``docs/trees.md`` for the for
 from __future__ import annotations
 
 import dataclasses
-import functools
-import inspect
-import re
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
-import py_trees
 import yaml
-from py_trees.ports import CONST_PREFIX, DOT_REPLACEMENT, PortInformation, PortsMixin
+from py_trees.ports import PortInformation
 
 from ..errors import SassError, TreeError, did_you_mean
 from ..needs import LEVELS
 from ..yamlio import Located, line_of, load_yaml
+from .build import build_tree, expand, tree_path
+from .model import (
+    CONTROL_PARAMS,
+    FORMAT_VERSION,
+    PARALLEL_POLICIES,
+    REQUIRED_PARAMS,
+    TREE_PORT,
+    NodeSpec,
+    TreeDocument,
+    is_composite,
+    is_decorator,
+    is_ports_class,
+    is_reference,
+    node_types,
+    planner_kind,
+)
 
-FORMAT_VERSION = 1
-DIRECTIONS = ("in", "out", "inout")
-TREE_PATH = "sass_tree_path"
-"""Attribute that :func:`build_tree` sets on every py_trees node: its stable instance path."""
+__all__ = [
+    "NodeSpec",
+    "TreeDocument",
+    "build_tree",
+    "check_tree_document",
+    "check_tree_file",
+    "expand",
+    "load_tree_file",
+    "node_types",
+    "parse_tree_document",
+    "tree_path",
+]
 
-_REF = re.compile(r"^\{([A-Za-z_][A-Za-z0-9_/]*)\}$")
-_TREE_PORT = re.compile(r"^(in|out|inout):\s*(.*)$", re.DOTALL)
 _DOC_FIELDS = ("format", "main", "description", "trees")
 _TREE_FIELDS = ("root", "ports", "description")
 _NODE_FIELDS = ("type", "name", "description", "ports", "params", "children")
 _SUBTREE_FIELDS = ("type", "name", "description", "tree", "remap")
 _LITERAL_TYPES = (bool, int, float, str)
-
-CONTROL_PARAMS: dict[str, dict[str, type]] = {
-    "Sequence": {"memory": bool},
-    "Selector": {"memory": bool},
-    "Parallel": {"policy": str, "synchronise": bool},
-    "Retry": {"num_failures": int},
-    "Repeat": {"num_success": int},
-}
-"""Parameters of py_trees' own composites and decorators (they have no ports)."""
-
-REQUIRED_PARAMS: dict[str, tuple[str, ...]] = {
-    "Sequence": ("memory",),
-    "Selector": ("memory",),
-    "Retry": ("num_failures",),
-    "Repeat": ("num_success",),
-}
-PARALLEL_POLICIES = ("SuccessOnAll", "SuccessOnOne")
-
-PLANNER_KINDS: dict[str, str] = {
-    "PlanSelection": "selection",
-    "PlanFormation": "formation",
-    "ExecuteRoute": "routing",
-}
-"""Planner kind of the ``planner`` port of node types that do not say it (``PLANNER_KIND``)."""
-
-
-# ------------------------------------------------------------------------------ node types
-
-
-def node_types() -> dict[str, type]:
-    """Every node type a tree may name: ports-enabled classes and py_trees control nodes."""
-    from .. import behaviours
-    from ..behaviours import local  # noqa: F401  (registers its node types)
-
-    table: dict[str, type] = dict(behaviours.CONTROL_NODES)
-    for tag, cls in py_trees.ports.get_ports_registry().items():
-        if cls.__module__.startswith("sass_bt") or tag not in table:
-            table[tag] = cls
-    return table
-
-
-def is_ports_class(cls: Any) -> bool:
-    return isinstance(cls, type) and issubclass(cls, PortsMixin)
-
-
-def is_composite(cls: Any) -> bool:
-    return isinstance(cls, type) and issubclass(cls, py_trees.composites.Composite)
-
-
-def is_decorator(cls: Any) -> bool:
-    return isinstance(cls, type) and issubclass(cls, py_trees.decorators.Decorator)
-
-
-def planner_kind(type_name: str, cls: Any) -> str | None:
-    """The planner kind a node's ``planner`` port selects from, if it has one."""
-    kind = getattr(cls, "PLANNER_KIND", None) or PLANNER_KINDS.get(type_name)
-    return str(kind) if kind else None
-
-
-def is_reference(value: Any) -> bool:
-    return isinstance(value, str) and _REF.match(value) is not None
-
-
-def reference_key(value: str) -> str:
-    """``"{needs/safety}"`` -> ``"needs/safety"``."""
-    m = _REF.match(value)
-    if m is None:
-        raise ValueError(f"{value!r} is not a blackboard reference")
-    return m.group(1)
-
-
-# ------------------------------------------------------------------------------ documents
-
-
-@dataclasses.dataclass(frozen=True)
-class NodeSpec:
-    """One node of a tree file, validated. ``line`` is the line of its ``type:``."""
-
-    type: str
-    name: str
-    path: str
-    line: int | None
-    ports: dict[str, Any] = dataclasses.field(default_factory=dict)
-    params: dict[str, Any] = dataclasses.field(default_factory=dict)
-    children: tuple[NodeSpec, ...] = ()
-    tree: str | None = None
-    remap: dict[str, Any] = dataclasses.field(default_factory=dict)
-    description: str = ""
-
-
-@dataclasses.dataclass(frozen=True)
-class TreePort:
-    """A port a tree declares for the SubTree nodes that use it."""
-
-    name: str
-    direction: str
-    description: str
-
-
-@dataclasses.dataclass(frozen=True)
-class TreeDocument:
-    path: str
-    main: str
-    trees: dict[str, NodeSpec]
-    ports: dict[str, dict[str, str]]
-    """Per tree, each declared port as written: ``"in: robot datum"``."""
-    description: str = ""
-    tree_descriptions: dict[str, str] = dataclasses.field(default_factory=dict)
-
-    def tree_ports(self, tree: str) -> dict[str, TreePort]:
-        out: dict[str, TreePort] = {}
-        for name, text in self.ports.get(tree, {}).items():
-            m = _TREE_PORT.match(text)
-            direction, description = (m.group(1), m.group(2).strip()) if m else ("in", text)
-            out[name] = TreePort(name, direction, description)
-        return out
 
 
 # ------------------------------------------------------------------------------ errors
@@ -217,16 +119,16 @@ def check_tree_file(path: str | Path) -> tuple[TreeDocument | None, list[TreeErr
     try:
         data, lines = load_yaml(path)
     except SassError as exc:
-        place = None
+        place, problem = None, exc.problem
         if exc.line is not None:
             try:
-                place = _place_at_line(Path(path).read_text(encoding="utf-8"), exc.line)
+                text = Path(path).read_text(encoding="utf-8")
             except OSError:
-                place = None
+                text = ""
+            place = _place_at_line(text, exc.line)
+            problem += _syntax_context(text)
         return None, [
-            TreeError(
-                exc.problem, file=exc.file or str(path), line=exc.line, place=place, fix=exc.fix
-            )
+            TreeError(problem, file=exc.file or str(path), line=exc.line, place=place, fix=exc.fix)
         ]
     return check_tree_document(data, lines=lines, path=str(path))
 
@@ -313,7 +215,7 @@ def _parse_document(data: Any, chk: _Checker) -> TreeDocument | None:
             tports = {}
         ports: dict[str, str] = {}
         for pname, text in tports.items():
-            if not isinstance(text, str) or not _TREE_PORT.match(text):
+            if not isinstance(text, str) or not TREE_PORT.match(text):
                 chk.error(
                     (*where, "ports", pname),
                     tname,
@@ -637,16 +539,19 @@ class _Context:
                 chk.error(at, path, f"parameter '{key}' must be {want.__name__}, got {value!r}")
             elif key == "policy" and value not in PARALLEL_POLICIES:
                 chk.error(
-                    at, path, f"unknown policy '{value}'", did_you_mean(value, PARALLEL_POLICIES)
+                    at,
+                    path,
+                    f"unknown policy '{value}'",
+                    did_you_mean(str(value), PARALLEL_POLICIES),
                 )
         for key in REQUIRED_PARAMS.get(ntype, ()):
             if key not in params:
-                want = CONTROL_PARAMS[ntype][key].__name__
+                kind = CONTROL_PARAMS[ntype][key].__name__
                 chk.error(
                     (*where, "params") if params else None,
                     path,
                     f"missing parameter '{key}'",
-                    f"add 'params: {{{key}: <{want}>}}'",
+                    f"add 'params: {{{key}: <{kind}>}}'",
                     line=None if params else line,
                 )
 
@@ -722,12 +627,25 @@ def _subtree_nodes(node: NodeSpec) -> Iterator[NodeSpec]:
 # ----------------------------------------------------------------- YAML syntax error places
 
 
+def _syntax_context(text: str) -> str:
+    """Where the construct that a YAML syntax error broke began, e.g. an unclosed ``{``."""
+    try:
+        yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.context_mark
+        if exc.context and mark is not None:
+            return f", {exc.context} that starts at line {mark.line + 1}"
+    except yaml.YAMLError:
+        pass
+    return ""
+
+
 def _place_at_line(text: str, line: int) -> str | None:
     """The node path at ``line`` of a tree file that does not parse (best effort)."""
     stack: list[list[Any]] = []  # [container, pending key, expecting a key]
     root: list[Any] = []
 
-    def attach(value: Any) -> None:
+    def attach(value: Any, *, container: bool = False) -> None:
         if not stack:
             root.append(value)
             return
@@ -738,17 +656,17 @@ def _place_at_line(text: str, line: int) -> str | None:
                 top[2] = False
             else:
                 top[0][top[1]] = value
-                top[2] = True
+                top[2] = not container  # a container value keeps its key until it ends
         else:
             top[0].append(value)
 
     try:
         for ev in yaml.parse(text, Loader=yaml.SafeLoader):
-            if ev.start_mark.line + 1 > line:
+            if ev.start_mark is None or ev.start_mark.line + 1 >= line:
                 break
             if isinstance(ev, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
                 obj: Any = {} if isinstance(ev, yaml.MappingStartEvent) else []
-                attach(obj)
+                attach(obj, container=True)
                 stack.append([obj, None, True])
             elif isinstance(ev, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
                 stack.pop()
@@ -792,128 +710,3 @@ def _place_at_line(text: str, line: int) -> str | None:
             k += 2
             continue
         return place
-
-
-# ------------------------------------------------------------------------------- expanding
-
-
-@dataclasses.dataclass(frozen=True)
-class Const:
-    """A literal bound to a port (directly or through a SubTree remap)."""
-
-    value: Any
-
-
-Binding = str | Const
-"""An absolute blackboard key, or a literal."""
-
-
-@dataclasses.dataclass(frozen=True)
-class Instance:
-    """One node of the main tree with subtrees expanded, as every robot builds it.
-
-    ``path`` is stable across runs (names from the main tree's name down, SubTree nodes
-    included); ``bindings`` maps each port the file sets (for a SubTree: each remap) to
-    the absolute key or literal it resolves to.
-    """
-
-    spec: NodeSpec
-    path: str
-    namespace: str
-    bindings: dict[str, Binding]
-    children: tuple[Instance, ...]
-
-    def iterate(self) -> Iterator[Instance]:
-        yield self
-        for child in self.children:
-            yield from child.iterate()
-
-
-def expand(doc: TreeDocument, *, namespace: str = "/", tree: str | None = None) -> Instance:
-    """The instance tree of ``tree`` (default: main) with every key under ``namespace``."""
-    name = tree or doc.main
-    ns = namespace.rstrip("/")
-    return _expand(doc.trees[name], doc, ns, {}, name)
-
-
-def _resolve(value: Any, ns: str, table: dict[str, Binding]) -> Binding:
-    if is_reference(value):
-        key = reference_key(value)
-        return table[key] if key in table else f"{ns}/{key}"
-    return Const(value)
-
-
-def _expand(
-    spec: NodeSpec, doc: TreeDocument, ns: str, table: dict[str, Binding], parent: str
-) -> Instance:
-    path = f"{parent}/{spec.name}"
-    if spec.type == "SubTree":
-        assert spec.tree is not None
-        bindings = {k: _resolve(v, ns, table) for k, v in spec.remap.items()}
-        root = _expand(doc.trees[spec.tree], doc, f"{ns}/{spec.name}", bindings, path)
-        return Instance(spec, path, ns or "/", bindings, (root,))
-    bindings = {port: _resolve(v, ns, table) for port, v in spec.ports.items()}
-    children = tuple(_expand(c, doc, ns, table, path) for c in spec.children)
-    return Instance(spec, path, ns or "/", bindings, children)
-
-
-# ------------------------------------------------------------------------------- building
-
-
-def const_placeholder(value: Any) -> str:
-    """py_trees' encoding of a literal port value (``__const_0__DOT__5``)."""
-    text = ("true" if value else "false") if isinstance(value, bool) else str(value)
-    return CONST_PREFIX + text.replace(".", DOT_REPLACEMENT)
-
-
-def build_tree(doc: TreeDocument, *, namespace: str = "/") -> py_trees.behaviour.Behaviour:
-    """Instantiate the main tree with every key under ``namespace`` (e.g. ``/robot_3``).
-
-    Every node gets its instance path as attribute :data:`TREE_PATH`.
-    """
-    types = node_types()
-    return _build(expand(doc, namespace=namespace), types)
-
-
-@functools.cache
-def _accepts(cls: type) -> frozenset[str]:
-    return frozenset(inspect.signature(cls).parameters)
-
-
-def _build(inst: Instance, types: dict[str, type]) -> py_trees.behaviour.Behaviour:
-    spec = inst.spec
-    if spec.type == "SubTree":
-        return _build(inst.children[0], types)
-    cls = types[spec.type]
-    children = [_build(c, types) for c in inst.children]
-    kwargs: dict[str, Any] = {"name": spec.name}
-    params = dict(spec.params)
-    if spec.type == "Parallel":
-        policy = params.pop("policy", "SuccessOnAll")
-        sync = params.pop("synchronise", True)
-        kwargs["policy"] = (
-            py_trees.common.ParallelPolicy.SuccessOnOne()
-            if policy == "SuccessOnOne"
-            else py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=sync)
-        )
-    kwargs.update(params)
-    accepts = _accepts(cls)
-    if "children" in accepts:
-        kwargs["children"] = children
-    elif "child" in accepts:
-        kwargs["child"] = children[0]
-    node = cls(**kwargs)
-    if isinstance(node, PortsMixin):
-        remaps = {
-            port: const_placeholder(b.value) if isinstance(b, Const) else b
-            for port, b in inst.bindings.items()
-        }
-        node.setup_ports(port_remappings=remaps, subtree_namespace=inst.namespace)
-    setattr(node, TREE_PATH, inst.path)
-    return node
-
-
-def tree_path(node: py_trees.behaviour.Behaviour) -> str | None:
-    """The instance path :func:`build_tree` gave ``node``, if it built it."""
-    value = getattr(node, TREE_PATH, None)
-    return value if isinstance(value, str) else None

@@ -1,7 +1,7 @@
 """Record every node's status over a run, to colour tree diagrams by status at a tick.
 
 Only changes are kept: a robot's node that stays RUNNING for a thousand ticks costs one
-entry. Nodes are keyed by the stable instance path :func:`loader.build_tree` gives them
+entry. Nodes are keyed by the stable instance path :func:`build.build_tree` gives them
 (``Robot/tick/needs/teaming/...``), the same path the renderers use, so a recording made
 with one build of a tree file colours any rendering of that file.
 
@@ -22,7 +22,7 @@ from typing import Any
 import py_trees
 
 from ..errors import SassError
-from .loader import tree_path
+from .build import tree_path
 
 FILE_NAME = "tree_status.json.gz"
 FORMAT = 1

@@ -22,8 +22,9 @@ from typing import Any
 from xml.sax.saxutils import escape
 
 from ..errors import SassError
-from . import catalogue, loader
-from .loader import Const, Instance, NodeSpec, TreeDocument
+from . import build, catalogue, model
+from .build import Const, Instance
+from .model import NodeSpec, TreeDocument
 
 FORMATS = ("ascii", "unicode", "mermaid", "dot", "svg", "png")
 STATUSES = ("SUCCESS", "FAILURE", "RUNNING", "INVALID")
@@ -76,10 +77,10 @@ def _kinds() -> dict[str, str]:
 
 def roots(doc: TreeDocument) -> list[Instance]:
     """The main tree expanded, then each tree the main tree does not use."""
-    main = loader.expand(doc, namespace="/")
+    main = build.expand(doc, namespace="/")
     used = {i.spec.tree for i in main.iterate() if i.spec.type == "SubTree"}
     used.add(doc.main)
-    extra = [loader.expand(doc, namespace="/", tree=t) for t in doc.trees if t not in used]
+    extra = [build.expand(doc, namespace="/", tree=t) for t in doc.trees if t not in used]
     return [main, *extra]
 
 
@@ -112,12 +113,12 @@ def type_label(spec: NodeSpec) -> str:
     extra += [
         f"{k}={catalogue.format_literal(v)}"
         for k, v in spec.ports.items()
-        if not loader.is_reference(v)
+        if not model.is_reference(v)
     ]
     return " ".join([spec.type, *extra])
 
 
-def _bound(b: loader.Binding) -> str:
+def _bound(b: build.Binding) -> str:
     return f"= {catalogue.format_literal(b.value)}" if isinstance(b, Const) else b
 
 
@@ -557,7 +558,7 @@ def synthetic_tree_document(n_nodes: int, *, branching: int = 4) -> TreeDocument
     renderers on large trees. Node ``i`` has children ``b*i+1 .. b*i+b`` (heap order)."""
     if n_nodes < 1:
         raise ValueError("n_nodes must be at least 1")
-    leaves = (
+    leaves: tuple[tuple[str, dict[str, Any]], ...] = (
         ("Idle", {}),
         ("MoveApart", {}),
         ("HoldPosition", {"stage": "hold", "task": "{task}"}),

@@ -11,7 +11,7 @@ import math
 import re
 from typing import Any
 
-from .loader import FORMAT_VERSION, NodeSpec, TreeDocument
+from .model import FORMAT_VERSION, NodeSpec, TreeDocument
 
 WIDTH = 100
 _PLAIN = re.compile(r"^[A-Za-z_][A-Za-z0-9_.\-]*$")

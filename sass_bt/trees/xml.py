@@ -28,7 +28,7 @@ import yaml
 from ..errors import TreeError
 from ..yamlio import Located
 from . import catalogue, loader
-from .loader import NodeSpec, TreeDocument
+from .model import FORMAT_VERSION, NodeSpec, TreeDocument, is_ports_class, is_reference, node_types
 
 DIALECTS = ("btcpp", "py_trees")
 BTCPP_FORMAT = "4"
@@ -169,7 +169,7 @@ def _export_node(
         attrs.update({k: _attr(v) for k, v in spec.remap.items()})
         ET.SubElement(parent, "SubTree", attrs)
         return
-    if not loader.is_ports_class(loader.node_types().get(spec.type)):
+    if not is_ports_class(node_types().get(spec.type)):
         tag, attrs = _control(spec, dialect, path)
         if tag not in _BTCPP_CONTROLS:
             used[spec.type] = None  # a py_trees node BT.CPP does not know: declare it
@@ -202,8 +202,8 @@ def node_models(
         elem = ET.SubElement(model, _MODEL_TAGS[entry.kind], {"ID": name})
         for port in entry.ports:
             attrs = {"name": port.name, "type": port.type}
-            if port.default is not None:
-                attrs["default"] = catalogue.format_literal(port.default)
+            if port.default is not None and catalogue.format_literal(port.default) != "":
+                attrs["default"] = catalogue.format_literal(port.default)  # BT.CPP: "" = none
             tag = "input_port" if port.direction == "input" else "output_port"
             ET.SubElement(elem, tag, attrs).text = port.description or None
         if entry.description:
@@ -215,9 +215,9 @@ def node_models(
             if not ports and not desc:
                 continue
             elem = ET.SubElement(model, "SubTree", {"ID": tname})
-            for port in ports.values():
-                tag = _PORT_TAGS[port.direction]
-                ET.SubElement(elem, tag, {"name": port.name}).text = port.description or None
+            for tport in ports.values():
+                tag = _PORT_TAGS[tport.direction]
+                ET.SubElement(elem, tag, {"name": tport.name}).text = tport.description or None
             if desc:
                 ET.SubElement(elem, "description").text = desc
     return model
@@ -346,7 +346,7 @@ def xml_to_data(text: str, *, path: str) -> tuple[dict[str, Any], Located]:
         if c.tag == "SubTree"
     }
     main = root.attrib.get("main_tree_to_execute") or bts[0].attrib.get("ID", "")
-    data: dict[str, Any] = {"format": loader.FORMAT_VERSION, "main": main}
+    data: dict[str, Any] = {"format": FORMAT_VERSION, "main": main}
     lines[("format",)] = root.line
     lines[("main",)] = root.line
     if head:
@@ -368,14 +368,14 @@ def xml_to_data(text: str, *, path: str) -> tuple[dict[str, Any], Located]:
         body: dict[str, Any] = {}
         if bt.note:
             body["description"] = bt.note
-        model = models.get(tid)
-        if model is not None:
-            desc = next((c for c in model.children if c.tag == "description"), None)
+        tmodel = models.get(tid)
+        if tmodel is not None:
+            desc = next((c for c in tmodel.children if c.tag == "description"), None)
             if desc is not None and "description" not in body:
                 body["description"] = " ".join(desc.text.split())
         if declared.get(tid):
             body["ports"] = declared[tid]
-            lines[(*where, "ports")] = (model or bt).line
+            lines[(*where, "ports")] = (tmodel or bt).line
         if len(bt.children) != 1:
             raise TreeError(
                 f'<BehaviorTree ID="{tid}"> must have exactly one root node, has '
@@ -392,7 +392,7 @@ def xml_to_data(text: str, *, path: str) -> tuple[dict[str, Any], Located]:
 
 
 def _literal(value: str, port: catalogue.PortDoc | None) -> Any:
-    if loader.is_reference(value):
+    if is_reference(value):
         return value
     want = port.type if port is not None else None
     if want == "bool":

@@ -1,0 +1,148 @@
+"""Expand a tree document into the instance tree every robot builds, and build py_trees trees.
+
+Subtrees are expanded in place: a SubTree node gets the namespace ``<parent ns>/<its name>``,
+and its remaps bind the subtree's ``{key}`` references to keys (or literals) of the parent;
+every other key of the subtree lives in its own namespace. Literal ports become py_trees'
+const placeholders, so ``PortsMixin.setup_ports`` converts and stores them itself.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import inspect
+from collections.abc import Iterator
+from typing import Any
+
+import py_trees
+from py_trees.ports import CONST_PREFIX, DOT_REPLACEMENT, PortsMixin
+
+from .model import NodeSpec, TreeDocument, is_reference, node_types, reference_key
+
+TREE_PATH = "sass_tree_path"
+"""Attribute that :func:`build_tree` sets on every py_trees node: its stable instance path."""
+
+
+# ------------------------------------------------------------------------------- expanding
+
+
+@dataclasses.dataclass(frozen=True)
+class Const:
+    """A literal bound to a port (directly or through a SubTree remap)."""
+
+    value: Any
+
+
+Binding = str | Const
+"""An absolute blackboard key, or a literal."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Instance:
+    """One node of the main tree with subtrees expanded, as every robot builds it.
+
+    ``path`` is stable across runs (names from the main tree's name down, SubTree nodes
+    included); ``bindings`` maps each port the file sets (for a SubTree: each remap) to
+    the absolute key or literal it resolves to.
+    """
+
+    spec: NodeSpec
+    path: str
+    namespace: str
+    bindings: dict[str, Binding]
+    children: tuple[Instance, ...]
+
+    def iterate(self) -> Iterator[Instance]:
+        yield self
+        for child in self.children:
+            yield from child.iterate()
+
+
+def expand(doc: TreeDocument, *, namespace: str = "/", tree: str | None = None) -> Instance:
+    """The instance tree of ``tree`` (default: main) with every key under ``namespace``."""
+    name = tree or doc.main
+    ns = namespace.rstrip("/")
+    return _expand(doc.trees[name], doc, ns, {}, name)
+
+
+def _resolve(value: Any, ns: str, table: dict[str, Binding]) -> Binding:
+    if is_reference(value):
+        key = reference_key(value)
+        return table.get(key, f"{ns}/{key}")
+    return Const(value)
+
+
+def _expand(
+    spec: NodeSpec, doc: TreeDocument, ns: str, table: dict[str, Binding], parent: str
+) -> Instance:
+    path = f"{parent}/{spec.name}"
+    if spec.type == "SubTree":
+        assert spec.tree is not None
+        bindings = {k: _resolve(v, ns, table) for k, v in spec.remap.items()}
+        root = _expand(doc.trees[spec.tree], doc, f"{ns}/{spec.name}", bindings, path)
+        return Instance(spec, path, ns or "/", bindings, (root,))
+    bindings = {port: _resolve(v, ns, table) for port, v in spec.ports.items()}
+    children = tuple(_expand(c, doc, ns, table, path) for c in spec.children)
+    return Instance(spec, path, ns or "/", bindings, children)
+
+
+# ------------------------------------------------------------------------------- building
+
+
+def const_placeholder(value: Any) -> str:
+    """py_trees' encoding of a literal port value (``__const_0__DOT__5``)."""
+    text = ("true" if value else "false") if isinstance(value, bool) else str(value)
+    return CONST_PREFIX + text.replace(".", DOT_REPLACEMENT)
+
+
+def build_tree(doc: TreeDocument, *, namespace: str = "/") -> py_trees.behaviour.Behaviour:
+    """Instantiate the main tree with every key under ``namespace`` (e.g. ``/robot_3``).
+
+    Every node gets its instance path as attribute :data:`TREE_PATH`.
+    """
+    types = node_types()
+    return _build(expand(doc, namespace=namespace), types)
+
+
+@functools.cache
+def _accepts(cls: type) -> frozenset[str]:
+    return frozenset(inspect.signature(cls).parameters)
+
+
+def _build(inst: Instance, types: dict[str, type]) -> py_trees.behaviour.Behaviour:
+    spec = inst.spec
+    if spec.type == "SubTree":
+        return _build(inst.children[0], types)
+    cls = types[spec.type]
+    children = [_build(c, types) for c in inst.children]
+    kwargs: dict[str, Any] = {"name": spec.name}
+    params = dict(spec.params)
+    if spec.type == "Parallel":
+        policy = params.pop("policy", "SuccessOnAll")
+        sync = params.pop("synchronise", True)
+        kwargs["policy"] = (
+            py_trees.common.ParallelPolicy.SuccessOnOne()
+            if policy == "SuccessOnOne"
+            else py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=sync)
+        )
+    kwargs.update(params)
+    accepts = _accepts(cls)
+    if "children" in accepts:
+        kwargs["children"] = children
+    elif "child" in accepts:
+        kwargs["child"] = children[0]
+    node = cls(**kwargs)
+    if isinstance(node, PortsMixin):
+        remaps = {
+            port: const_placeholder(b.value) if isinstance(b, Const) else b
+            for port, b in inst.bindings.items()
+        }
+        node.setup_ports(port_remappings=remaps, subtree_namespace=inst.namespace)
+    setattr(node, TREE_PATH, inst.path)
+    return node
+
+
+def tree_path(node: py_trees.behaviour.Behaviour) -> str | None:
+    """The instance path :func:`build_tree` gave ``node``, if it built it."""
+    value = getattr(node, TREE_PATH, None)
+    return value if isinstance(value, str) else None
