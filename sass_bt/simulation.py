@@ -206,12 +206,12 @@ class Simulation:
         goal_before = w.goal.copy()
         pending = [k for k in np.flatnonzero(w.alive).tolist() if self._awake(k)]
         rounds = self.scenario.negotiation.rounds_per_tick
-        for _ in range(rounds):
+        for rnd in range(rounds):
             for k in pending:
                 io = self.robots[k]
                 io.wants_round = False
                 io.asleep = False
-                self.trees[k].tick_once()
+                _entry(self.trees[k], rnd).tick_once()
             posted_route = self.medium._posts.get("route")
             if posted_route:
                 self._routing[list(posted_route)] = True
@@ -311,6 +311,25 @@ class Simulation:
             for node in root.iterate():
                 for client in getattr(node, "blackboards", []):
                     py_trees.blackboard.Blackboard.clients.pop(client.id(), None)
+
+
+def _entry(root: py_trees.behaviour.Behaviour, rnd: int) -> py_trees.behaviour.Behaviour:
+    """Where a deliberation round resumes a robot's tree.
+
+    The first round of a tick ticks the root. A later round only continues the exchange
+    the robot waits on: when the root is a sequence without memory whose running child is
+    its last (perception and need assessment ran this tick already), it resumes that child.
+    """
+    if rnd == 0 or not isinstance(root, py_trees.composites.Sequence) or root.memory:
+        return root
+    child = root.current_child
+    if (
+        child is not None
+        and child is root.children[-1]
+        and child.status == py_trees.common.Status.RUNNING
+    ):
+        return child
+    return root
 
 
 def run_scenario(
