@@ -97,7 +97,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     scenario = load_scenario(
         args.scenario, law=args.law, seed=args.seed, planners=_planner_overrides(args.planner)
     )
-    sim = Simulation(scenario, tree=args.tree)
+    sim = Simulation(scenario, tree=args.tree, record_tree=bool(args.out))
     result = sim.run(progress=not args.quiet)
     print(format_summary(result.summary))
     if args.out:
@@ -109,7 +109,12 @@ def cmd_run(args: argparse.Namespace) -> int:
         if not args.no_trace:
             result.trace.write_csv(out / "trace.csv")
         plot_trajectories(result, out / "trajectories.png")
-        print(f"wrote {out / 'results.json'}, {out / 'trace.csv'}, {out / 'trajectories.png'}")
+        if sim.recorder is not None:
+            sim.recorder.write(out / "tree_status.json.gz")
+        print(
+            f"wrote {out / 'results.json'}, {out / 'trace.csv'}, {out / 'trajectories.png'}, "
+            f"{out / 'tree_status.json.gz'}"
+        )
     return 0 if result.status == "completed" else 3
 
 

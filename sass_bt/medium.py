@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from .comm.dcm import dcm
-from .comm.graph import unit_disk_graph
+from .comm.graph import components, unit_disk_graph
 from .world import World
 
 
@@ -73,6 +73,10 @@ class Medium:
             reach = tag if tag is not None and tag > 0 else None
             ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
             adj = unit_disk_graph(w.position[idx], ranges)
+            if reach is None:
+                idx, adj, relays = self._with_relays(idx, adj)
+            else:
+                relays = np.zeros(len(idx), dtype=bool)
             res = dcm(
                 adj,
                 loss=self.settings.loss,
@@ -88,11 +92,11 @@ class Medium:
             st.lost += int(res.lost)
             st.retried += int(res.retried)
             st.incomplete += int(np.count_nonzero(~res.complete)) if hops is None else 0
-            data = [posts[int(k)][0] for k in idx]
+            data = [posts[int(k)][0] if int(k) in posts else None for k in idx]
             ids = (idx + 1).tolist()
-            knowledge = res.knowledge
+            knowledge = res.knowledge & ~relays[None, :]
             for row, k in enumerate(idx.tolist()):
-                if not w.alive[k]:
+                if not w.alive[k] or relays[row]:
                     continue
                 cols = np.flatnonzero(knowledge[row]).tolist()
                 items = [(ids[row], data[row])]
@@ -101,6 +105,21 @@ class Medium:
                 delivered.add(k)
         self._posts.clear()
         return delivered
+
+    def _with_relays(self, idx: np.ndarray, adj: Any) -> tuple[np.ndarray, Any, np.ndarray]:
+        """Let robots outside an exchange relay it when its participants cannot hear each
+        other directly (a group spread over a multi-hop network)."""
+        w = self.world
+        if len(idx) < 2 or components(adj).max() == 0:
+            return idx, adj, np.zeros(len(idx), dtype=bool)
+        alive = np.flatnonzero(w.alive)
+        full = unit_disk_graph(w.position[alive], w.comm_range[alive])
+        labels = components(full)
+        member = np.isin(alive, idx)
+        useful = np.isin(labels, np.unique(labels[member]))
+        keep = alive[useful]
+        sub = full[useful][:, useful]
+        return keep, sub, ~np.isin(keep, idx)
 
     def end_tick(self) -> None:
         """Data not read by the end of a tick is stale: drop it."""

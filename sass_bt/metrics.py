@@ -12,6 +12,7 @@ class Metrics:
 
     def __init__(self) -> None:
         self.counts: Counter[str] = Counter()
+        self.reasons: dict[str, set[str]] = {}
         self._seen: set[tuple[int, str, Hashable]] = set()
         self.tick = 0
 
@@ -26,3 +27,5 @@ class Metrics:
                 return
             self._seen.add(mark)
         self.counts[event] += count
+        if event.startswith("infeasible.") and isinstance(key, str):
+            self.reasons.setdefault(event, set()).add(key)

@@ -31,6 +31,7 @@ class RobotInterface:
         self.asleep = False
         self.slept_epoch = -1
         self.critical_battery = 0.0
+        self.recharging = False
 
     # -------------------------------------------------------------- perception
 
@@ -84,11 +85,16 @@ class RobotInterface:
         """Discs within ``reach`` that are not routing this tick (seen by the robot's sensors)."""
         return self._sim.static_neighbours(self.index, reach)
 
+    def wrecks(self) -> tuple[tuple[float, float], ...]:
+        """Where the robots this robot knows to be dead stand (their last heartbeats)."""
+        return self._sim.wrecks()
+
     def static_near(
         self, points: tuple[Point, ...], reach: float
     ) -> tuple[tuple[float, float, float], ...]:
-        """Discs within ``reach`` of any of ``points`` that are not routing this tick."""
-        return self._sim.static_near(points, reach)
+        """Discs within ``reach`` of any of ``points`` that are not routing this tick
+        (this robot's own disc excluded)."""
+        return self._sim.static_near(points, reach, exclude=self.index)
 
     def priority_keys(self) -> list[SortKey]:
         sc = self._sim.scenario
@@ -113,15 +119,34 @@ class RobotInterface:
         """Ask to be ticked again in this tick's next deliberation round."""
         self.wants_round = True
 
+    @property
+    def energy_policy(self) -> tuple[float, float]:
+        """The scenario's (critical, resume) battery levels of the basic need."""
+        e = self._sim.scenario.energy
+        return e.critical, e.resume
+
+    def chargers(self) -> tuple[tuple[float, float, float], ...]:
+        """Charging stations as (x, y, radius)."""
+        return tuple((c.position[0], c.position[1], c.radius) for c in self._sim.scenario.chargers)
+
+    def charge(self) -> None:
+        """Draw power this tick (only works standing still inside a charger)."""
+        w = self._sim.world
+        pos = w.position[self.index]
+        for x, y, r in self.chargers():
+            if (pos[0] - x) ** 2 + (pos[1] - y) ** 2 <= r * r:
+                w.charging[self.index] = True
+                return
+
     def sleep(self) -> None:
         """Nothing will change for this robot until the epoch or a need does: stop ticking
         it until then (event-driven ticking; it keeps paying for standing still)."""
         self.asleep = True
         self.slept_epoch = self._sim.epoch
 
-    def request_replan(self) -> None:
+    def request_replan(self, reason: str = "") -> None:
         """Announce that this robot's assignment no longer holds (a new epoch for all)."""
-        self._sim.bump_epoch(reason=f"robot {self.id} released its task")
+        self._sim.bump_epoch(reason=reason or f"robot {self.id} released its task")
 
     # -------------------------------------------------------------- planning
 
@@ -138,6 +163,10 @@ class RobotInterface:
 
     def command(self, step: Point) -> None:
         self._sim.commands[self.index] = step
+
+    def adopt_plan(self, plan: Hashable) -> None:
+        """Record which selection plan this robot acts on (to reconcile partitions)."""
+        self._sim.plan_of[self.index] = hash(plan)
 
     def set_assignment(self, task: int, goal: Point | None) -> None:
         w = self._sim.world

@@ -22,6 +22,18 @@ class EnergyCosts:
     move: float = 0.1
     idle: float = 0.04
     comm_round: float = 0.01
+    critical: float = 0.0
+    """At or below this battery the basic need is unmet: stop taking tasks, recharge."""
+    resume: float = 90.0
+    """A recharging robot goes back to work at this battery."""
+    charge_rate: float = 0.5
+    """Percent per tick gained at a charging station."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Charger:
+    position: tuple[float, float]
+    radius: float = 40.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -30,6 +42,8 @@ class CommSettings:
     loss: float = 0.0
     max_rounds: int = 50
     patience: int = 3
+    heartbeat_timeout: int = 3
+    """Ticks of missed heartbeats after which the others notice a robot is gone."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -82,6 +96,7 @@ class Scenario:
     height: float = 900.0
     dt: float = 0.1
     failures: tuple[Failure, ...] = ()
+    chargers: tuple[Charger, ...] = ()
 
     @property
     def n_robots(self) -> int:
@@ -111,6 +126,7 @@ _TOP_KEYS = {
     "comm",
     "negotiation",
     "failures",
+    "chargers",
 }
 
 
@@ -233,11 +249,8 @@ def build_scenario(
             )
         planner_params[kind] = dict(values)
     file_names = {**DEFAULT_PLANNERS, **{k: str(v) for k, v in file_planners.items()}}
-    for kind in list(planner_params):
-        if planner_map[kind] != file_names[kind]:
-            # Swapped on the command line: these parameters were written for the other one.
-            del planner_params[kind]
-    _check_planners(r, planner_map, planner_params, swapped=set(planners or ()))
+    swapped = {k for k in planner_map if planner_map[k] != file_names[k]}
+    _check_planners(r, planner_map, planner_params, swapped=swapped)
 
     world = r.mapping(top.get("world"), ("world",), {"width", "height", "dt"})
     width = r.number(world.get("width", 1500.0), ("world", "width"), lo=0, strict_lo=True)
@@ -268,9 +281,27 @@ def build_scenario(
     batteries = _batteries(r, robots.get("battery"), n, rng)
     caps = _capabilities(r, robots.get("capabilities"), n)
 
-    energy_map = r.mapping(top.get("energy"), ("energy",), {"move", "idle", "comm_round"})
-    energy = EnergyCosts(**{k: r.number(v, ("energy", k), lo=0) for k, v in energy_map.items()})
-    comm_map = r.mapping(top.get("comm"), ("comm",), {"range", "loss", "max_rounds", "patience"})
+    energy_map = r.mapping(
+        top.get("energy"),
+        ("energy",),
+        {"move", "idle", "comm_round", "critical", "resume", "charge_rate"},
+    )
+    energy = EnergyCosts(
+        **{
+            k: r.number(v, ("energy", k), lo=0, hi=100 if k in ("critical", "resume") else None)
+            for k, v in energy_map.items()
+        }
+    )
+    if energy.critical > 0 and energy.resume <= energy.critical:
+        raise r.fail(
+            ("energy", "resume"),
+            f"resume {energy.resume:g} is not above critical {energy.critical:g}",
+            "a robot must charge past the critical level before it goes back to work",
+        )
+    chargers = _chargers(r, top.get("chargers"))
+    comm_map = r.mapping(
+        top.get("comm"), ("comm",), {"range", "loss", "max_rounds", "patience", "heartbeat_timeout"}
+    )
     comm_range = robots.get("comm_range", comm_map.get("range", 1500.0))
     comm = CommSettings(
         range=r.number(
@@ -284,6 +315,12 @@ def build_scenario(
             comm_map.get("max_rounds", 50), ("comm", "max_rounds"), lo=1, integer=True
         ),
         patience=r.number(comm_map.get("patience", 3), ("comm", "patience"), lo=1, integer=True),
+        heartbeat_timeout=r.number(
+            comm_map.get("heartbeat_timeout", 3),
+            ("comm", "heartbeat_timeout"),
+            lo=0,
+            integer=True,
+        ),
     )
     neg_map = r.mapping(
         top.get("negotiation"),
@@ -335,6 +372,7 @@ def build_scenario(
         height=height,
         dt=dt,
         failures=failures,
+        chargers=chargers,
     )
 
 
@@ -349,6 +387,12 @@ def _check_planners(
         try:
             registry.create(kind, name, params.get(kind))
         except PlannerError as exc:
+            if kind in swapped and kind in params:
+                # Swapped on the command line: the file's parameters were written for the
+                # planner it names, not for this one.
+                del params[kind]
+                _check_planners(r, {kind: name}, params, swapped=swapped)
+                continue
             if kind in params and kind not in swapped:
                 where: tuple[str | int, ...] = ("planner_params", kind)
             elif kind in swapped:
@@ -611,6 +655,27 @@ def _check_feasible(
             f"the tasks released together need {need} robots but the scenario has {n}",
             "add robots or lower the tasks' min_robots",
         )
+
+
+def _chargers(r: _Reader, spec: Any) -> tuple[Charger, ...]:
+    if spec is None:
+        return ()
+    if not isinstance(spec, list):
+        raise r.fail(("chargers",), "expected a list", "write [{position: [x, y], radius: 40}]")
+    out = []
+    for i, c in enumerate(spec):
+        m = r.mapping(c, ("chargers", i), {"position", "radius"})
+        if "position" not in m:
+            raise r.fail(("chargers", i), "a charger needs a position", "add position: [x, y]")
+        out.append(
+            Charger(
+                position=r.point(m["position"], ("chargers", i, "position")),
+                radius=r.number(
+                    m.get("radius", 40.0), ("chargers", i, "radius"), lo=0, strict_lo=True
+                ),
+            )
+        )
+    return tuple(out)
 
 
 def _failures(r: _Reader, spec: Any, n: int) -> tuple[Failure, ...]:

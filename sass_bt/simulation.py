@@ -57,7 +57,9 @@ class RunResult:
 
 
 class Simulation:
-    def __init__(self, scenario: Scenario, *, tree: str | Path | None = None) -> None:
+    def __init__(
+        self, scenario: Scenario, *, tree: str | Path | None = None, record_tree: bool = False
+    ) -> None:
         self.scenario = scenario
         self.world = World(scenario)
         seeds = np.random.SeedSequence(scenario.seed).spawn(2)
@@ -86,13 +88,21 @@ class Simulation:
                 node.setup(robot=io)
             self.trees.append(root)
         self.commands = np.zeros((n, 2))
-        self._alive_seen = int(n)
+        self.noticed: dict[int, int] = {}
+        self.plan_of: dict[int, int] = {}
+        self._components = 1 << 30
+
         self._gap = np.full(n, np.inf)
         self._away = np.zeros((n, 2))
         self._routing = np.zeros(n, dtype=bool)
         self.formation_records: list[tuple[int, int, float, float]] = []
         self.formations: list[dict[str, Any]] = []
         self.trace = Trace(n)
+        self.recorder = None
+        if record_tree:
+            from .trees.recorder import StatusRecorder
+
+            self.recorder = StatusRecorder(self.trees)
         self._refresh_tasks()
 
     # ------------------------------------------------------------------ services
@@ -151,7 +161,7 @@ class Simulation:
     def static_neighbours(self, k: int, reach: float) -> tuple[tuple[float, float, float], ...]:
         w = self.world
         d = np.hypot(*(w.position - w.position[k]).T)
-        mask = (d <= reach) & ~self._routing & w.alive
+        mask = (d <= reach) & (~self._routing | ~w.alive)
         mask[k] = False
         return tuple(
             (float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j]))
@@ -159,12 +169,14 @@ class Simulation:
         )
 
     def static_near(
-        self, points: tuple[tuple[float, float], ...], reach: float
+        self, points: tuple[tuple[float, float], ...], reach: float, exclude: int = -1
     ) -> tuple[tuple[float, float, float], ...]:
         w = self.world
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         d = np.sqrt(((w.position[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
-        mask = (d <= reach) & ~self._routing & w.alive
+        mask = (d <= reach) & (~self._routing | ~w.alive)
+        if exclude >= 0:
+            mask[exclude] = False
         return tuple(
             (float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j]))
             for j in np.flatnonzero(mask).tolist()
@@ -193,13 +205,11 @@ class Simulation:
         self.metrics.new_tick(w.tick)
         self._cache.clear()
         released = w.release_tasks()
-        failed = w.apply_failures()
-        alive_now = int(np.count_nonzero(w.alive))
+        w.apply_failures()
         if released:
             self.bump_epoch("task released")
-        if failed or alive_now != self._alive_seen:
-            self.bump_epoch("robot lost")
-            self._alive_seen = alive_now
+        self._notice_losses()
+        self._notice_rejoins()
         self.commands[:] = 0.0
         self._routing[:] = False
         self._update_clearance()
@@ -226,11 +236,52 @@ class Simulation:
         if w.advance_tasks():
             # Its group stands by; the others carry on. Only a release or a loss reselects.
             self._refresh_tasks()
-        if int(np.count_nonzero(w.alive)) != self._alive_seen:
-            self.bump_epoch("robot lost")
-            self._alive_seen = int(np.count_nonzero(w.alive))
+        if self.recorder is not None:
+            self.recorder.snapshot(w.tick)
         self.trace.record(w, [self.robots[k].stage if w.alive[k] else "dead" for k in range(w.n)])
         w.tick += 1
+
+    def wrecks(self) -> tuple[tuple[float, float], ...]:
+        w = self.world
+        return tuple(
+            (float(w.position[k, 0]), float(w.position[k, 1])) for k in sorted(self.noticed)
+        )
+
+    def _notice_losses(self) -> None:
+        """The others notice a dead robot once its heartbeats have been missing long enough."""
+        w = self.world
+        timeout = self.scenario.comm.heartbeat_timeout
+        due = np.flatnonzero(~w.alive & (w.died_at >= 0) & (w.tick - w.died_at >= timeout))
+        fresh = [int(k) for k in due.tolist() if int(k) not in self.noticed]
+        for k in fresh:
+            self.noticed[k] = w.tick
+        if fresh:
+            names = ", ".join(str(k + 1) for k in fresh)
+            self.bump_epoch(f"robot {names} lost (heartbeats missed for {timeout} ticks)")
+
+    def _notice_rejoins(self) -> None:
+        """Partitions that meet again reconcile: a merge of communication components."""
+        from .comm.graph import components, unit_disk_graph
+
+        w = self.world
+        alive = np.flatnonzero(w.alive)
+        if len(alive) < 2:
+            return
+        labels = components(unit_disk_graph(w.position[alive], w.comm_range[alive]))
+        count = int(labels.max()) + 1 if len(labels) else 0
+        if 0 < count < self._components and self._components != 1 << 30:
+            # Reconcile only where robots that now hear each other act on different plans.
+            for label in range(count):
+                plans = {
+                    self.plan_of[k] for k in alive[labels == label].tolist() if k in self.plan_of
+                }
+                if len(plans) > 1:
+                    self.bump_epoch(
+                        f"partitions re-joined with different plans ({self._components} -> "
+                        f"{count} groups)"
+                    )
+                    break
+        self._components = count
 
     def _awake(self, k: int) -> bool:
         """A sleeping robot wakes on a new epoch, a low battery or a disc in contact."""

@@ -74,11 +74,13 @@ def summarise(sim: Simulation, status: str) -> dict[str, Any]:
             "moving": float(led.move.sum()),
             "idle": float(led.idle.sum()),
             "communication": float(led.comm.sum()),
-            "total": float(consumed.sum()),
+            "charged": float(led.charged.sum()),
+            "total": float(consumed.sum() + led.charged.sum()),
             "per_robot": {
                 "moving": led.move.tolist(),
                 "idle": led.idle.tolist(),
                 "communication": led.comm.tolist(),
+                "charged": led.charged.tolist(),
                 "consumed": consumed.tolist(),
             },
         },
@@ -97,5 +99,15 @@ def summarise(sim: Simulation, status: str) -> dict[str, Any]:
         "formations": sim.formations,
         "epochs": [{"tick": t, "reason": r} for t, r in sim.epoch_reasons],
         "deaths": [int(k + 1) for k in np.flatnonzero(~w.alive)],
+        "losses": [
+            {
+                "robot": int(k + 1),
+                "died_at": int(w.died_at[k]),
+                "noticed_at": sim.noticed.get(int(k)),
+            }
+            for k in np.flatnonzero(~w.alive).tolist()
+        ],
+        "infeasible_reasons": {k: sorted(v) for k, v in sim.metrics.reasons.items()},
+        "recharges": int(c["basic.recharge"]),
         "trace_sha256": sim.trace.digest(),
     }

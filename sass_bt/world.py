@@ -40,6 +40,7 @@ class Ledger:
     comm: np.ndarray
     distance: np.ndarray
     comm_rounds: np.ndarray
+    charged: np.ndarray
 
     @classmethod
     def zeros(cls, n: int) -> Ledger:
@@ -49,6 +50,7 @@ class Ledger:
             comm=np.zeros(n),
             distance=np.zeros(n),
             comm_rounds=np.zeros(n, dtype=np.int64),
+            charged=np.zeros(n),
         )
 
 
@@ -78,6 +80,7 @@ class World:
         self.goal = np.full((n, 2), np.nan)
         self.assigned = np.zeros(n, dtype=np.int64)  # task id per robot, 0 = none
         self.stalled = np.zeros(n, dtype=np.int64)  # ticks held still short of the goal
+        self.charging = np.zeros(n, dtype=bool)  # asked to charge this tick
         self._failures = {(f.tick, f.robot - 1) for f in scenario.failures}
 
     # ------------------------------------------------------------------ tasks
@@ -181,6 +184,11 @@ class World:
                 self._spend(k, self.costs.move * dist[k] / self.step_length[k], self.ledger.move)
             else:
                 self._spend(k, self.costs.idle, self.ledger.idle)
+        for k in np.flatnonzero(self.charging & self.alive & ~moving).tolist():
+            gain = min(self.costs.charge_rate, 100.0 - self.battery[k])
+            self.battery[k] += gain
+            self.ledger.charged[k] += gain
+        self.charging[:] = False
         self.last_step = steps
         has_goal = ~np.isnan(self.goal[:, 0])
         gap = np.linalg.norm(self.position - np.nan_to_num(self.goal), axis=1)

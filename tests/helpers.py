@@ -27,28 +27,26 @@ def assert_books_balance(result: RunResult) -> None:
     initial = np.array(s["battery"]["initial"])
     final = np.array(s["battery"]["final"])
     spent = np.array(per["moving"]) + np.array(per["idle"]) + np.array(per["communication"])
-    np.testing.assert_allclose(initial - final, spent, rtol=0, atol=1e-9)
+    charged = np.array(per["charged"])
+    np.testing.assert_allclose(initial - final + charged, spent, rtol=0, atol=1e-9)
 
 
 def assert_formations_valid(result: RunResult) -> None:
-    """Each formation: one robot per vertex of the task's polygon, every vertex taken."""
+    """Each formation: a regular polygon around the task, one robot per vertex."""
     tasks = {t.id: t for t in result.scenario.tasks}
     assert result.summary["formations"], "no formation was ever executed"
     for f in result.summary["formations"]:
         task = tasks[f["task"]]
         goals = np.array(f["goals"])
-        members = f["members"]
-        assert len(members) >= task.min_robots
-        verts = geometry.polygon_vertices(
-            task.center, _radius(task, len(members), result), len(members)
-        )
-        d = np.linalg.norm(goals[:, None, :] - verts[None, :, :], axis=2)
-        hit = d.argmin(axis=1)
-        assert np.allclose(d.min(axis=1), 0.0, atol=1e-6), "a goal is not a vertex"
-        assert sorted(hit.tolist()) == list(range(len(members))), "a vertex taken twice"
-
-
-def _radius(task, n, result):  # type: ignore[no-untyped-def]
-    from sass_bt.behaviours.operations import formation_radius
-
-    return formation_radius(task.radius, n, float(result.scenario.radius.max()))
+        n = len(f["members"])
+        assert n >= task.min_robots
+        rel = goals - np.asarray(task.center)
+        radius = np.hypot(rel[:, 0], rel[:, 1])
+        assert radius.min() >= task.radius - 1e-6
+        np.testing.assert_allclose(radius, radius[0], atol=1e-6)
+        if n > 1:
+            angles = np.sort(np.arctan2(rel[:, 1], rel[:, 0]))
+            gaps = np.diff(np.concatenate([angles, [angles[0] + 2 * np.pi]]))
+            np.testing.assert_allclose(
+                gaps, 2 * np.pi / n, atol=1e-6, err_msg="a vertex taken twice or left empty"
+            )

@@ -68,6 +68,7 @@ def test_a_running_scheduler_is_used_by_address(tmp_path: Path) -> None:
         threads_per_worker=1,
         processes=True,
         dashboard_address=None,
+        scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
     ) as cluster:
         backend = make_backend("dask", scheduler=cluster.scheduler_address)
         remote = run_suite(suite, tmp_path / "remote", backend=backend, progress=False)

@@ -22,7 +22,7 @@ format: 1
 name: resume
 scenario: scenarios/r5-t1.yaml
 seeds: {start: 1, count: 5}
-overrides: {tick_limit: 75}
+overrides: {tick_limit: 62}
 sweep: {law: [Low_E, T+High_E]}
 metrics: [conflicts.total, energy.total, consumed.mean, trace_sha256]
 """

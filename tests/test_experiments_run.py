@@ -81,6 +81,11 @@ def test_sweep_writes_one_row_per_trial_and_resumes_as_a_no_op(tmp_path: Path) -
     assert [r["trial_id"] for r in jsonl] == [r["trial_id"] for r in rows]
     assert isinstance(jsonl[0]["energy.total"], float)
     assert str(jsonl[0]["energy.total"]) == rows[0]["energy.total"]  # CSV floats round-trip
+    # an edited file is new trials: the old records stay in the store, not in the table
+    edited = _suite(tmp_path, SWEEP.replace("tick_limit: 58", "tick_limit: 57")).first_trials(1)
+    third = run_suite(edited, out, backend=LocalBackend(workers=2), progress=False)
+    assert (third.already, third.ran, third.other) == (0, 3, 6)
+    assert len(_csv(out)) == 3
 
 
 def test_a_failing_trial_is_recorded_and_does_not_stop_the_others(tmp_path: Path) -> None:

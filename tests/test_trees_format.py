@@ -43,8 +43,8 @@ def test_every_tree_validates_and_builds(path: Path) -> None:
 @pytest.mark.parametrize("path", TREES, ids=[p.name for p in TREES])
 def test_node_lines_point_at_their_type(path: Path) -> None:
     doc = load_tree_file(path)
-    lines = path.read_text(encoding="utf-8").splitlines()
-    for root in doc.trees.values():
+    for name, root in doc.trees.items():
+        lines = Path(doc.source(name)).read_text(encoding="utf-8").splitlines()
         todo = [root]
         while todo:
             spec = todo.pop()
@@ -311,3 +311,78 @@ def test_literals_references_and_subtree_namespaces(tmp_path: Path) -> None:
     assert keys[f"{first}/local"]["level"] == "/sim/robot_7/first/level"
     assert keys[f"{second}/local"]["level"] == "/sim/robot_7/second/level"
     assert storage[keys[f"{first}/there"]["tolerance"]] == 0.5
+
+
+# ------------------------------------------------------------------------ include
+
+
+def test_include_replaces_a_tree_everywhere(tmp_path: Path) -> None:
+    _write(
+        tmp_path,
+        """format: 1
+main: Robot
+trees:
+  Robot:
+    root:
+      type: Sequence
+      name: tick
+      params: {memory: true}
+      children:
+        - {type: SubTree, name: leg, tree: Leg, remap: {goal: "{goal}"}}
+  Leg:
+    ports: {goal: "in: where to go"}
+    root: {type: IsAtGoal, name: there, ports: {goal: "{goal}"}}
+""",
+        "base.yaml",
+    )
+    path = _write(
+        tmp_path,
+        """format: 1
+include: base.yaml
+trees:
+  Leg:
+    ports: {goal: "in: where to go"}
+    root: {type: ExecuteRouteLocally, name: step, ports: {goal: "{goal}"}}
+""",
+        "variant.yaml",
+    )
+    doc = load_tree_file(path)
+    assert (doc.main, list(doc.trees)) == ("Robot", ["Robot", "Leg"])
+    assert doc.source("Robot") == str(tmp_path / "base.yaml")
+    assert doc.source("Leg") == str(path)
+    assert [i.spec.type for i in expand(doc).iterate()] == [
+        "Sequence",
+        "SubTree",
+        "ExecuteRouteLocally",
+    ]
+
+
+def test_include_errors(tmp_path: Path) -> None:
+    _write(tmp_path, "format: 1\ninclude: b.yaml\ntrees:\n  A:\n    root: {type: Idle}\n", "a.yaml")
+    _write(tmp_path, "format: 1\ninclude: a.yaml\ntrees:\n  B:\n    root: {type: Idle}\n", "b.yaml")
+    (err,) = check_tree_file(tmp_path / "a.yaml")[1]
+    assert err.file == str(tmp_path / "b.yaml") and err.line == 2
+    assert "include cycle: a.yaml -> b.yaml -> a.yaml" in err.problem
+    missing = _write(tmp_path, "format: 1\ninclude: nowhere.yaml\n", "c.yaml")
+    (err,) = check_tree_file(missing)[1]
+    assert (err.line, err.problem) == (2, "included file 'nowhere.yaml' not found")
+    # a replacement must take the remaps the included trees give it
+    narrow = _write(
+        tmp_path,
+        f"""format: 1
+include: {ROOT / "trees" / "sass.yaml"}
+trees:
+  Routing:
+    ports: {{goal: "in: formation vertex"}}
+    root: {{type: IsAtGoal, name: at_goal, ports: {{goal: "{{goal}}"}}}}
+""",
+        "d.yaml",
+    )
+    errors = check_tree_file(narrow)[1]
+    assert {(e.file, e.line, e.place) for e in errors} == {
+        (str(narrow), 4, "Robot/tick/needs/teaming/mission/routing")
+    }
+    assert sorted(e.problem.split(" (")[0] for e in errors) == [
+        "subtree 'Routing' has no port 'epoch'",
+        "subtree 'Routing' has no port 'self'",
+    ]

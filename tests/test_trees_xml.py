@@ -153,7 +153,8 @@ def test_btcpp_export_speaks_btcpp() -> None:
         "goal": "{goal}",
     }
     leaf = root.find(".//AssessNeeds")
-    assert leaf is not None and leaf.attrib["critical_battery"] == "0.0"
+    literal = doc.trees["Robot"].children[1].ports["critical_battery"]
+    assert leaf is not None and leaf.attrib["critical_battery"] == repr(float(literal))
 
 
 def test_tree_nodes_model_declares_every_node_type_used() -> None:

@@ -18,7 +18,7 @@ trees:
         - type: AssessNeeds
           name: assess_needs
           ports: {battery: "{battery}", tasks: "{tasks}", task: "{task}",
-                  critical_battery: 0.0,
+                  critical_battery: -1.0,
                   safety_met: "{needs/safety}", basic_met: "{needs/basic}",
                   capability_met: "{needs/capability}", teaming_met: "{needs/teaming}"}
         - type: NeedsPriority

@@ -10,7 +10,7 @@ from __future__ import annotations
 import py_trees
 
 from ..needs import NeedsPriority
-from . import negotiate, operations, perception, reflexes
+from . import local, negotiate, operations, perception, reflexes
 
 CONTROL_NODES: dict[str, type] = {
     "Sequence": py_trees.composites.Sequence,
@@ -25,4 +25,12 @@ CONTROL_NODES: dict[str, type] = {
     "RunningIsFailure": py_trees.decorators.RunningIsFailure,
 }
 
-__all__ = ["CONTROL_NODES", "NeedsPriority", "negotiate", "operations", "perception", "reflexes"]
+__all__ = [
+    "CONTROL_NODES",
+    "NeedsPriority",
+    "local",
+    "negotiate",
+    "operations",
+    "perception",
+    "reflexes",
+]

@@ -32,6 +32,7 @@ def _ids(robots: tuple[RobotInfo, ...]) -> tuple[int, ...]:
 class PlanSelection(SassBehaviour):
     """Plan: sort the gathered robots by the needs order, split them into task groups."""
 
+    PLANNER_KIND = "selection"
     DESCRIPTION = "Sorts robots by the priority law and partitions them into task groups."
     INPUT_PORTS = {
         "data": Port(tuple, description="robot data held"),
@@ -50,9 +51,17 @@ class PlanSelection(SassBehaviour):
         io = self.io
         io.stage = "selection"
         queue = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
-        request = SelectionRequest(robots=queue, tasks=self.get_input("tasks"))
+        tasks: tuple[TaskInfo, ...] = self.get_input("tasks")
+        planner = self.get_input("planner")
+        plan = io.plan("selection", SelectionRequest(robots=queue, tasks=tasks), planner)
+        # Robots that cannot staff every task (a partition, losses) staff the most urgent
+        # ones they can, and say which they could not.
+        while isinstance(plan, Infeasible) and len(tasks) > 1:
+            io.report("infeasible.selection", key=plan.reason)
+            tasks = tasks[:-1]
+            plan = io.plan("selection", SelectionRequest(robots=queue, tasks=tasks), planner)
         self._set_output("queue", _ids(queue))
-        self._set_output("plan", io.plan("selection", request, self.get_input("planner")))
+        self._set_output("plan", plan)
         return S.SUCCESS
 
 
@@ -77,6 +86,7 @@ class ExecuteSelection(SassBehaviour):
             io.command((0.0, 0.0))
             return S.RUNNING
         assert isinstance(plan, SelectionPlan)
+        io.adopt_plan(plan)
         for tid, group in zip(plan.task_ids, plan.groups, strict=True):
             if io.id in group:
                 self._set_output("task", tid)
@@ -103,6 +113,37 @@ def formation_radius(radius: float, n: int, robot_radius: float, gap: float = 3.
     return max(radius, spacing / (2.0 * float(np.sin(np.pi / n))))
 
 
+def formation_vertices(
+    task: TaskInfo, n: int, robot_radius: float, wrecks: tuple[tuple[float, float], ...] = ()
+) -> np.ndarray:
+    """The group's polygon: first vertex North, clockwise, on the (widened) task circle.
+
+    A dead robot is a disc that never moves: if one stands on a vertex, the polygon is turned
+    (then widened) by the least amount that frees every vertex, so no robot waits for ever on a
+    slot it cannot take.
+    """
+    radius = formation_radius(task.radius, n, robot_radius)
+    if not wrecks:
+        return geometry.polygon_vertices(task.center, radius, n)
+    dead = np.asarray(wrecks, dtype=float).reshape(-1, 2)
+    clear = 2.0 * robot_radius + 1.0
+    c = np.asarray(task.center, dtype=float)
+    spacing = 2.0 * np.pi / max(n, 1)
+    turns = [0.0]
+    for k in range(1, 9):
+        turns += [k * spacing / 16.0, -k * spacing / 16.0]
+    for grow in range(4):
+        r = radius + grow * 2.0 * clear
+        base = geometry.polygon_vertices(task.center, r, n) - c
+        for turn in turns:
+            cos, sin = np.cos(turn), np.sin(turn)
+            verts = c + base @ np.array([[cos, sin], [-sin, cos]])
+            gaps = np.linalg.norm(verts[:, None, :] - dead[None, :, :], axis=2)
+            if gaps.min() >= clear:
+                return verts
+    return geometry.polygon_vertices(task.center, radius, n)
+
+
 def _task(tasks: tuple[TaskInfo, ...], tid: int) -> TaskInfo | None:
     for t in tasks:
         if t.id == tid:
@@ -113,6 +154,7 @@ def _task(tasks: tuple[TaskInfo, ...], tid: int) -> TaskInfo | None:
 class PlanFormation(SassBehaviour):
     """Plan: build the group's matrix over the formation vertices and walk the agreed queue."""
 
+    PLANNER_KIND = "formation"
     DESCRIPTION = "Assigns group members to polygon vertices (first North, clockwise)."
     INPUT_PORTS = {
         "data": Port(tuple, description="group members' data"),
@@ -135,8 +177,7 @@ class PlanFormation(SassBehaviour):
         if task is None:
             return S.FAILURE
         robots = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
-        radius = formation_radius(task.radius, len(robots), max(r.radius for r in robots))
-        verts = geometry.polygon_vertices(task.center, radius, len(robots))
+        verts = formation_vertices(task, len(robots), max(r.radius for r in robots), io.wrecks())
         request = FormationRequest(
             task=task,
             robots=robots,
@@ -170,8 +211,7 @@ class ExecuteFormation(SassBehaviour):
             return S.RUNNING
         assert isinstance(plan, FormationPlan)
         queue = self.get_input("queue")
-        radius = formation_radius(task.radius, len(queue), io.radius)
-        verts = geometry.polygon_vertices(task.center, radius, len(queue))
+        verts = formation_vertices(task, len(queue), io.radius, io.wrecks())
         v = plan.assignment[queue.index(io.id)]
         goal = (float(verts[v][0]), float(verts[v][1]))
         io.report("contested.formation", key=(io.epoch(), task.id), count=plan.conflicts)
@@ -394,6 +434,7 @@ def _straight_is_free(mine: tuple, others: tuple, obstacles: tuple) -> bool:
 class ExecuteRoute(SassBehaviour):
     """Execute: move or stop as the routing planner decides for the agreed queue."""
 
+    PLANNER_KIND = "routing"
     DESCRIPTION = "Moves or stops this tick by the agreed queue of its conflict set."
     INPUT_PORTS = {
         "conflict_set": Port(tuple, description="proposals of the conflict set"),

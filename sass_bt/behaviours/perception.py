@@ -38,7 +38,9 @@ class AssessNeeds(SassBehaviour):
         "tasks": Port(tuple, description="released tasks"),
         "task": Port(int, default_value=0, description="current task id, 0 = none"),
         "critical_battery": Port(
-            float, default_value=0.0, description="below this the basic need is unmet"
+            float,
+            default_value=-1.0,
+            description="at or below this the basic need is unmet (-1: the scenario's)",
         ),
     }
     OUTPUT_PORTS = {
@@ -50,12 +52,16 @@ class AssessNeeds(SassBehaviour):
 
     def update(self) -> S:
         io = self.io
-        io.critical_battery = self.get_input("critical_battery")
+        critical, resume = io.energy_policy
+        if self.get_input("critical_battery") >= 0.0:
+            critical = self.get_input("critical_battery")
+        io.critical_battery = critical
         gap, _ = io.nearest_clearance()
         self._set_output("safety_met", gap >= -1e-9)
-        self._set_output(
-            "basic_met", self.get_input("battery") > self.get_input("critical_battery")
-        )
+        battery = self.get_input("battery")
+        # Hysteresis: a robot that went to recharge stays on it until it reaches `resume`.
+        unmet = battery <= critical or (io.recharging and battery < resume)
+        self._set_output("basic_met", not unmet)
         tasks: tuple[TaskInfo, ...] = self.get_input("tasks")
         mine = self.get_input("task")
         ok = True

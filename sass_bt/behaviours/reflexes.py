@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import typing
 
+import numpy as np
 import py_trees
 from py_trees import common
 from py_trees.ports import PortInformation as Port
 
+from ..planning import RouteAgent, RoutingPlan, RoutingRequest
 from ..ports import FastPortsMixin
 from .base import S, SassBehaviour
 
@@ -36,14 +38,22 @@ class HoldPosition(SassBehaviour):
     INPUT_PORTS = {"stage": Port(str, default_value="hold", description="stage name for traces")}
     OUTPUT_PORTS = {"task": Port(int, description="task id, cleared to 0")}
 
+    def initialise(self) -> None:
+        # Leaving the team is a changed need: the others select again without this robot.
+        self.io.set_assignment(0, None)
+        self.io.request_replan(f"robot {self.io.id} stopped taking tasks")
+
     def update(self) -> S:
         io = self.io
         io.stage = self.get_input("stage")
         io.command((0.0, 0.0))
-        io.set_assignment(0, None)
         self._set_output("task", 0)
         io.sleep()
         return S.RUNNING
+
+    def terminate(self, new_status: S) -> None:
+        if self._io is not None and new_status == S.INVALID:
+            self._io.request_replan(f"robot {self._io.id} takes tasks again")
 
 
 class ReleaseTask(SassBehaviour):
@@ -126,3 +136,64 @@ class RestartOnChange(FastPortsMixin, py_trees.decorators.Decorator):
 
     def update(self) -> common.Status:
         return self.decorated.status
+
+
+class Recharge(SassBehaviour):
+    """Basic need: leave the team, go to the nearest charger, charge, come back.
+
+    Leaving and coming back each start a new selection, so the robot's task is reassigned
+    while it is away and it rejoins the team when its battery reaches the resume level.
+    Without a charger it stands still and takes no task.
+    """
+
+    PLANNER_KIND = "routing"
+    DESCRIPTION = "Basic need: goes to the nearest charger and recharges (or stops)."
+    INPUT_PORTS = {
+        "battery": Port(float, description="battery level in percent"),
+        "planner": Port(str, default_value="", description="routing planner id ('' = scenario's)"),
+    }
+    OUTPUT_PORTS = {"task": Port(int, description="task id, cleared to 0")}
+
+    def initialise(self) -> None:
+        io = self.io
+        if not io.recharging:
+            io.recharging = True
+            io.set_assignment(0, None)
+            io.report("basic.recharge", key=io.id)
+            io.request_replan(f"robot {io.id} left to recharge")
+
+    def update(self) -> S:
+        io = self.io
+        self._set_output("task", 0)
+        chargers = io.chargers()
+        if not chargers:
+            io.stage = "basic"
+            io.command((0.0, 0.0))
+            io.sleep()
+            return S.RUNNING
+        pos = io.position
+        x, y, r = min(chargers, key=lambda c: (c[0] - pos[0]) ** 2 + (c[1] - pos[1]) ** 2)
+        gap = float(np.hypot(x - pos[0], y - pos[1]))
+        if gap <= r:
+            io.stage = "charging"
+            io.command((0.0, 0.0))
+            io.charge()
+            return S.RUNNING
+        io.stage = "to-charger"
+        goal = (x + (pos[0] - x) * (r * 0.5) / gap, y + (pos[1] - y) * (r * 0.5) / gap)
+        here = (float(pos[0]), float(pos[1]))
+        agent = RouteAgent(
+            id=io.id, position=here, goal=goal, radius=io.radius, step=io.step_length
+        )
+        request = RoutingRequest(agents=(agent,), obstacles=io.static_near((here,), 4 * r))
+        plan = io.plan("routing", request, self.get_input("planner"))
+        step = plan.steps[0] if isinstance(plan, RoutingPlan) else (0.0, 0.0)
+        io.command(step)
+        return S.RUNNING
+
+    def terminate(self, new_status: S) -> None:
+        io = self._io
+        if io is not None and io.recharging and new_status == S.INVALID:
+            io.recharging = False
+            io.report("basic.back", key=io.id)
+            io.request_replan(f"robot {io.id} is back from charging")

@@ -10,7 +10,10 @@ from __future__ import annotations
 import concurrent.futures as cf
 import logging
 import multiprocessing
+import os
 import signal
+import threading
+import time
 import uuid
 from collections.abc import Callable, Sequence
 from typing import Any, Protocol
@@ -46,10 +49,21 @@ def make_backend(name: str, *, workers: int | None = None, scheduler: str | None
     raise SassError(f"unknown backend '{name}'", fix=did_you_mean(name, BACKENDS))
 
 
-def _worker_init() -> None:
-    """Ctrl-C is the parent's to handle; warm the imports a trial needs."""
+def _worker_init(parent: int) -> None:
+    """Ctrl-C is the parent's to handle; a worker whose parent was killed exits."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    import sass_bt.simulation  # noqa: F401
+    threading.Thread(target=_watch, args=(parent,), daemon=True).start()
+
+
+def _watch(parent: int) -> None:
+    while True:
+        time.sleep(1.0)
+        try:
+            os.kill(parent, 0)
+        except ProcessLookupError:
+            os._exit(1)  # the run is gone: nobody would store this worker's results
+        except PermissionError:
+            pass
 
 
 class LocalBackend:
@@ -80,7 +94,10 @@ class LocalBackend:
         """Run ``trials``; on a broken pool return (maybe running, not started) trials."""
         context = _context()
         pool = cf.ProcessPoolExecutor(
-            max_workers=min(workers, len(trials)), mp_context=context, initializer=_worker_init
+            max_workers=min(workers, len(trials)),
+            mp_context=context,
+            initializer=_worker_init,
+            initargs=(os.getpid(),),
         )
         futures = {pool.submit(run_trial, t): i for i, t in enumerate(trials)}
         done: set[int] = set()
@@ -167,6 +184,8 @@ class DaskBackend:
                     threads_per_worker=1,
                     processes=True,
                     dashboard_address=None,
+                    # no dashboard, and its health endpoint on a free loopback port, not 8787
+                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                     silence_logs=logging.ERROR,
                 )
                 client = Client(cluster)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import shlex
+import signal
 import sys
 from pathlib import Path
 from typing import Any
@@ -12,7 +13,11 @@ from .backends import BACKENDS, DEFAULT_WORKERS
 
 
 def _command(args: argparse.Namespace) -> str:
-    return "sass " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv else ""
+    return "sass " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
 
 
 def cmd_check(args: argparse.Namespace) -> int:
@@ -42,14 +47,19 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.trials is not None:
         suite = suite.first_trials(args.trials)
     backend = make_backend(args.backend, workers=args.workers, scheduler=args.scheduler)
-    outcome = run_suite(
-        suite,
-        args.out,
-        backend=backend,
-        progress=not args.quiet,
-        retry_errors=args.retry_errors,
-        command=_command(args),
-    )
+    # `kill PID` stops a run as Ctrl-C does: the finished trials and the table are kept
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        outcome = run_suite(
+            suite,
+            args.out,
+            backend=backend,
+            progress=not args.quiet,
+            retry_errors=args.retry_errors,
+            command=_command(args),
+        )
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     out = Path(args.out)
     print(
         f"{suite.name}: {outcome.recorded}/{outcome.total} trials recorded "
@@ -57,6 +67,11 @@ def cmd_run(args: argparse.Namespace) -> int:
         f"{outcome.elapsed_s:.1f} s), {outcome.errors} with errors"
     )
     print(f"table: {out / 'results.csv'}, {out / 'results.jsonl'}")
+    if outcome.other:
+        print(
+            f"note: {outcome.other} stored trials of {out} belong to another experiment file "
+            "(or to an earlier version of this one); they are kept but not in the table"
+        )
     if outcome.interrupted:
         print(
             "sass: interrupted; every finished trial is kept; run the same command to resume",

@@ -191,22 +191,75 @@ def claim_laws(res: Results) -> Claim:
                     summary.append(f"{exp} {metric} {low} {c.a.mean:.4g} vs {high} {c.b.mean:.4g}")
     claim.verdict = overall(verdicts)
     claim.measured = "; ".join(summary[:4]) + (" …" if len(summary) > 4 else "")
-    if claim.verdict != SUPPORTED and verdicts:
-        claim.why.append(
-            "A law only orders the priority queue. In our model the queue decides who picks "
-            "a formation vertex first and who moves first in a routing conflict; with the "
-            "paper's geometry (every robot starts on the left edge, tasks to the right) the "
-            "order changes which robot takes which vertex but hardly the total path, so "
-            "energy moves little between laws. Conflict counts move more, because the "
-            "queue decides how many robots find their nearest vertex already taken."
-        )
-    if any(v == SUPPORTED for v in verdicts):
-        claim.why.append(
-            "Where the low-energy laws win, it is through conflicts: a queue sorted by "
-            "rising battery puts the robots that are short of energy (and, in these layouts, "
-            "often nearer the tasks) first, so fewer later robots are overruled."
-        )
+    for exp in ("laws", "static"):
+        why = _laws_why(res, exp)
+        if why:
+            claim.why.append(why)
     return claim
+
+
+STAGES = (
+    ("conflicts.selection", "selection disagreements"),
+    ("conflicts.formation", "formation disagreements"),
+    ("conflicts.formation_contested", "contested formation vertices"),
+    ("conflicts.routing", "routing disagreements"),
+    ("conflicts.routing_pairs", "potential collisions"),
+)
+
+
+def _mean(res: Results, experiment: str, axes: dict[str, Any] | None, metric: str) -> float | None:
+    if axes is None:
+        return None
+    cell = res.find_cell(experiment, axes)
+    if cell is None:
+        return None
+    s = res.stat(experiment, cell["index"], metric)
+    return s.mean if s.n else None
+
+
+def _pair_mean(res: Results, experiment: str, laws: Sequence[str], metric: str) -> float | None:
+    values = [_mean(res, experiment, _pure_law(res, experiment, law), metric) for law in laws]
+    known = [v for v in values if v is not None]
+    return sum(known) / len(known) if len(known) == len(values) else None
+
+
+def _laws_why(res: Results, experiment: str) -> str:
+    """Where the laws' numbers differ: which conflict stage, how much energy and distance."""
+    if experiment not in res.experiments:
+        return ""
+    low_laws, high_laws = ("Low_E", "T+Low_E"), ("High_E", "T+High_E")
+    parts = []
+    for metric, name in STAGES:
+        lo, hi = (_pair_mean(res, experiment, laws, metric) for laws in (low_laws, high_laws))
+        if lo is not None and hi is not None:
+            parts.append((hi - lo, name, lo, hi))
+    if not parts:
+        return ""
+    parts.sort(key=lambda p: -abs(p[0]))
+    _, name, lo, hi = parts[0]
+    text = (
+        f"In '{experiment}', the conflict stage where the low- and high-energy laws differ most "
+        f"is {name}: {lo:.1f} per run with Low_E/T+Low_E against {hi:.1f} with "
+        "High_E/T+High_E (mean of the two laws)."
+    )
+    e_lo, e_hi = (
+        _pair_mean(res, experiment, laws, "energy.total") for laws in (low_laws, high_laws)
+    )
+    d_lo, d_hi = (
+        _pair_mean(res, experiment, laws, "distance.total") for laws in (low_laws, high_laws)
+    )
+    idle = _pair_mean(res, experiment, low_laws + high_laws, "energy.idle")
+    moving = _pair_mean(res, experiment, low_laws + high_laws, "energy.moving")
+    if e_lo and e_hi and d_lo and d_hi and idle is not None and moving is not None:
+        whole = (e_lo + e_hi) / 2
+        text += (
+            f" Energy differs by {100 * (e_hi - e_lo) / e_lo:+.1f} % and distance by "
+            f"{100 * (d_hi - d_lo) / d_lo:+.1f} % (high against low): only "
+            f"{100 * moving / whole:.0f} % of the energy is spent moving, "
+            f"{100 * idle / whole:.0f} % standing (0.04 % per tick) while the tasks run, "
+            "whatever the law."
+        )
+    return text
 
 
 def claim_cata(res: Results) -> Claim:
@@ -333,14 +386,24 @@ def claim_scale(res: Results) -> Claim:
         )
     claim.verdict = overall(verdicts)
     claim.measured = ", ".join(parts)
-    if claim.verdict != SUPPORTED:
+    if claim.verdict != SUPPORTED and verdicts:
+        per_robot = []
+        for c in exp["cells"]:
+            conflicts = _mean(res, "scale", c["axes"], "conflicts.total")
+            robots = _robots(res, "scale", c["axes"])
+            if conflicts is not None and robots:
+                per_robot.append(f"{c['label']} {conflicts / robots:.1f}")
+        have, _ = _rounds_per_tick(res, "scale")
         claim.why.append(
-            "The four scales are four different layouts (start positions and tasks from the "
-            "authors' files), not one layout grown: a single 200-px task for five robots "
-            "spread over the full canvas height makes more routing conflicts per robot than "
-            "two tasks for ten. Our DCM rounds cost every participant 0.01 % per round, and "
-            "rounds grow with the graph's eccentricity (1 in the fully connected graph), not "
-            "with the number of robots, so the communication share stays nearly flat."
+            "The four scales are four layouts from the authors' files (their own start "
+            "positions and tasks), not one layout grown, so conflicts follow the geometry "
+            "as much as the count; per robot they are "
+            + (", ".join(per_robot) or "n/a")
+            + ". In a fully connected graph a DCM exchange reaches equilibrium in the same "
+            "number of rounds whatever the fleet size, and each round costs each robot "
+            "0.01 %, so the communication share depends on how often robots renegotiate, "
+            "not on how many they are"
+            + (f" (here {have:.2f} rounds per robot per tick)." if have is not None else ".")
         )
     return claim
 
@@ -355,15 +418,10 @@ def claim_third(res: Results) -> Claim:
     if exp is None:
         return claim
     shares = []
-    per_tick: list[float] = []
     for c in exp["cells"]:
         s = res.stat("static", c["index"], "energy.communication_share")
         shares.append(s.mean)
         claim.details.append(f"{c['label']}: communication share {s}")
-        rounds = res.values("static", c["index"], "comm.robot_rounds")
-        ticks = res.values("static", c["index"], "ticks")
-        if rounds and ticks:
-            per_tick.extend(r / (20 * t) for r, t in zip(rounds, ticks, strict=False) if t)
     if not shares:
         return claim
     mean = sum(shares) / len(shares)
@@ -371,19 +429,38 @@ def claim_third(res: Results) -> Claim:
         f"communication share {100 * mean:.1f} % of the energy consumed (mean over cells)"
     )
     claim.verdict = SUPPORTED if 0.25 <= mean <= 0.42 else NOT_SUPPORTED
-    if claim.verdict != SUPPORTED:
-        rate = f"{sum(per_tick) / len(per_tick):.3f}" if per_tick else "n/a"
+    have, need = _rounds_per_tick(res, "static")
+    if claim.verdict != SUPPORTED and have is not None and need is not None:
         claim.why.append(
             "We charge 0.01 % per DCM round per participating robot and count rounds exactly "
-            "(SPEC §2). A robot took part in "
-            f"{rate} rounds per tick on average, against 0.04 % per tick standing still and "
-            "0.1 % per step moving, so communication stays a few per cent of the total. The "
-            "authors' code charged 0.01 % for every resend of a blocking broadcast loop, a "
-            "wall-clock artefact that grows with the time robots wait for each other; for "
-            "communication to reach a third of the energy a robot would have to pay for about "
-            "two rounds on every tick of the run."
+            f"(SPEC §2). A robot took part in {have:.2f} rounds per tick on average; for "
+            "communication to cost half as much as moving and standing together (a third of "
+            f"the total) it would have had to take part in {need:.1f}. The authors' code "
+            "charged 0.01 % for every resend of a blocking broadcast loop, a wall-clock "
+            "artefact that grows with the time robots wait for each other (SPEC §2), which "
+            "is where their third comes from."
         )
     return claim
+
+
+def _rounds_per_tick(res: Results, experiment: str) -> tuple[float | None, float | None]:
+    """Rounds a robot took part in per tick, and the rounds that would make comm a third."""
+    have, need = [], []
+    for r in res.rows_of(experiment):
+        try:
+            total, comm = float(r["energy.total"]), float(r["energy.communication"])
+            per_robot, rounds = float(r["consumed.mean"]), float(r["comm.robot_rounds"])
+            ticks = float(r["ticks"])
+        except (KeyError, TypeError, ValueError):
+            continue
+        if per_robot <= 0 or rounds <= 0 or ticks <= 0:
+            continue
+        robots = total / per_robot
+        have.append(rounds / (robots * ticks))
+        need.append(0.5 * (total - comm) / (robots * ticks) / (comm / rounds))
+    if not have:
+        return None, None
+    return sum(have) / len(have), sum(need) / len(need)
 
 
 def claim_dynamic(res: Results) -> Claim:
@@ -398,6 +475,7 @@ def claim_dynamic(res: Results) -> Claim:
         return claim
     verdicts = []
     parts = []
+    notes: list[str] = []
     for style in ("dynamic-1-1-1", "dynamic-1-2", "dynamic-2-1"):
         with_c = _find_style(res, style, "T+Low_E", True)
         without = _find_style(res, style, "T+Low_E", False)
@@ -412,18 +490,50 @@ def claim_dynamic(res: Results) -> Claim:
         e = compare(res, "dynamic", without, with_c, "energy.communication")
         if e is not None and e.pairs:
             claim.details.append(f"{_style(style)}, energy.communication: {e.line()}")
+            robots = _robots(res, "dynamic", with_c)
+            if robots:
+                notes.append(
+                    f"{_style(style)}: conflict handling cost {(e.b.mean - e.a.mean) / robots:.2f}"
+                    f" % of battery per robot in communication; consumption per robot differs "
+                    f"by {c.b.mean - c.a.mean:+.2f} %"
+                )
+        unfinished = _unfinished(res, "dynamic", with_c) + _unfinished(res, "dynamic", without)
+        if unfinished:
+            notes.append(f"{_style(style)}: {unfinished}")
     claim.verdict = overall(verdicts)
     claim.measured = "consumed per robot (mean): " + "; ".join(parts)
+    if notes:
+        claim.why.append("; ".join(notes) + ".")
     if claim.verdict != SUPPORTED and verdicts:
         claim.why.append(
             "Without conflict handling our robots skip only the routing negotiation (no "
-            "route exchange; they yield by a fixed keep-right convention and the safety "
-            "guard): they still negotiate selection and formation, and communication is a "
-            "small share of the energy (see the one-third claim), so removing it saves "
-            "little. A run that ends on the tick limit or with every robot dead consumes "
-            "what the clock allows, which hides the difference."
+            "route exchange; they yield by a fixed convention and the safety guard): they "
+            "still negotiate selection and formation, and communication is a small share of "
+            "the energy (see the one-third claim), so removing it saves little. The paper's "
+            "gap (e.g. 39.6 against 28.5 % for 1+2) is of the size of its communication "
+            "energy, which our model does not reproduce."
         )
     return claim
+
+
+def _robots(res: Results, experiment: str, axes: dict[str, Any]) -> float | None:
+    total = _mean(res, experiment, axes, "energy.total")
+    per_robot = _mean(res, experiment, axes, "consumed.mean")
+    if not total or not per_robot:
+        return None
+    return round(total / per_robot)
+
+
+def _unfinished(res: Results, experiment: str, axes: dict[str, Any]) -> str:
+    cell = res.find_cell(experiment, axes)
+    if cell is None:
+        return ""
+    counts = res.status_counts(experiment, cell["index"])
+    bad = {k: v for k, v in counts.items() if k != "completed"}
+    if not bad:
+        return ""
+    shown = ", ".join(f"{v} {k}" for k, v in sorted(bad.items()))
+    return f"{shown} of {sum(counts.values())} runs of '{cell['label']}' did not complete"
 
 
 def _style(stem: str) -> str:

@@ -37,6 +37,9 @@ class RunOutcome:
     errors: int
     interrupted: bool
     elapsed_s: float
+    other: int = 0
+    """Records in the store that belong to no trial of this suite (another file, or an
+    edited one): kept, but not in the table."""
 
     @property
     def recorded(self) -> int:
@@ -179,4 +182,5 @@ def run_suite(
         errors=errors,
         interrupted=interrupted,
         elapsed_s=time.perf_counter() - start,
+        other=len(set(records) - set(ids)),
     )

@@ -48,7 +48,7 @@ __all__ = [
     "tree_path",
 ]
 
-_DOC_FIELDS = ("format", "main", "description", "trees")
+_DOC_FIELDS = ("format", "include", "main", "description", "trees")
 _TREE_FIELDS = ("root", "ports", "description")
 _NODE_FIELDS = ("type", "name", "description", "ports", "params", "children")
 _SUBTREE_FIELDS = ("type", "name", "description", "tree", "remap")
@@ -114,10 +114,16 @@ def load_tree_file(path: str | Path) -> TreeDocument:
     return doc
 
 
-def check_tree_file(path: str | Path) -> tuple[TreeDocument | None, list[TreeError]]:
+def check_tree_file(
+    path: str | Path, *, _including: tuple[str, ...] = ()
+) -> tuple[TreeDocument | None, list[TreeError]]:
     """Parse and validate a tree file; return the document (if valid) and every error."""
     try:
         data, lines = load_yaml(path)
+    except UnicodeDecodeError:
+        return None, [
+            TreeError("not a UTF-8 text file", file=str(path), fix="give a YAML tree file")
+        ]
     except SassError as exc:
         place, problem = None, exc.problem
         if exc.line is not None:
@@ -130,7 +136,7 @@ def check_tree_file(path: str | Path) -> tuple[TreeDocument | None, list[TreeErr
         return None, [
             TreeError(problem, file=exc.file or str(path), line=exc.line, place=place, fix=exc.fix)
         ]
-    return check_tree_document(data, lines=lines, path=str(path))
+    return check_tree_document(data, lines=lines, path=str(path), _including=_including)
 
 
 def parse_tree_document(data: Any, *, lines: Located, path: str) -> TreeDocument:
@@ -143,15 +149,15 @@ def parse_tree_document(data: Any, *, lines: Located, path: str) -> TreeDocument
 
 
 def check_tree_document(
-    data: Any, *, lines: Located, path: str
+    data: Any, *, lines: Located, path: str, _including: tuple[str, ...] = ()
 ) -> tuple[TreeDocument | None, list[TreeError]]:
     chk = _Checker(path, lines)
-    doc = _parse_document(data, chk)
+    doc = _parse_document(data, chk, _including)
     errors = sorted(chk.errors, key=lambda e: e.line or 0)
     return (doc if not errors else None), errors
 
 
-def _parse_document(data: Any, chk: _Checker) -> TreeDocument | None:
+def _parse_document(data: Any, chk: _Checker, including: tuple[str, ...]) -> TreeDocument | None:
     if not isinstance(data, dict):
         chk.error(
             (),
@@ -172,17 +178,24 @@ def _parse_document(data: Any, chk: _Checker) -> TreeDocument | None:
             f"format {data['format']!r} is not supported",
             f"write 'format: {FORMAT_VERSION}'",
         )
+    base = _includes(data, chk, including)
     trees_raw = data.get("trees")
-    if not isinstance(trees_raw, dict) or not trees_raw:
+    if trees_raw is None and "include" in data:
+        if base is None:
+            return None  # the include failed, and said why
+        trees_raw = {}
+    if not isinstance(trees_raw, dict) or (not trees_raw and base is None):
         chk.error(("trees",), None, "no trees", "add 'trees:' with at least one named tree")
         return None
-    main = data.get("main", next(iter(trees_raw)))
-    if main not in trees_raw:
+    inherited = list(base.trees) if base else []
+    known = [*inherited, *[str(t) for t in trees_raw if str(t) not in inherited]]
+    main = data.get("main", base.main if base else next(iter(trees_raw)))
+    if main not in known:
         chk.error(
             ("main",),
             None,
             f"main tree '{main}' is not defined",
-            did_you_mean(str(main), [str(t) for t in trees_raw]),
+            did_you_mean(str(main), known),
         )
     description = data.get("description", "")
     if not isinstance(description, str):
@@ -190,8 +203,8 @@ def _parse_document(data: Any, chk: _Checker) -> TreeDocument | None:
         description = ""
 
     # Pass 1: every tree's declared ports, so SubTree remaps can be checked in pass 2.
-    declared: dict[str, dict[str, str]] = {}
-    descriptions: dict[str, str] = {}
+    declared: dict[str, dict[str, str]] = dict(base.ports) if base else {}
+    descriptions: dict[str, str] = dict(base.tree_descriptions) if base else {}
     bodies: dict[str, dict[str, Any]] = {}
     for tname, body in trees_raw.items():
         where: tuple[str | int, ...] = ("trees", tname)
@@ -230,22 +243,101 @@ def _parse_document(data: Any, chk: _Checker) -> TreeDocument | None:
         bodies[tname] = body
 
     # Pass 2: the nodes.
-    ctx = _Context(chk=chk, types=node_types(), declared=declared, known_trees=set(trees_raw))
-    trees: dict[str, NodeSpec] = {}
+    ctx = _Context(chk=chk, types=node_types(), declared=declared, known_trees=set(known))
+    trees: dict[str, NodeSpec] = dict(base.trees) if base else {}
     for tname, body in bodies.items():
         spec = ctx.parse_node(body["root"], ("trees", tname, "root"), tname)
         if spec is not None:
             trees[tname] = spec
+    if base is not None:
+        _recheck_included(base, bodies, declared, chk)
     doc = TreeDocument(
         path=chk.path,
         main=str(main),
-        trees=trees,
-        ports=declared,
-        description=description,
+        trees={t: trees[t] for t in known if t in trees},
+        ports={t: declared.get(t, {}) for t in known},
+        description=description or (base.description if base else ""),
         tree_descriptions={k: v for k, v in descriptions.items() if v},
+        sources=_sources(base, set(bodies)),
     )
-    _check_recursion(doc, chk)
+    _check_recursion(doc, chk, local=set(bodies))
     return doc
+
+
+def _sources(base: TreeDocument | None, replaced: set[str]) -> dict[str, str]:
+    if base is None:
+        return {}
+    return {t: base.source(t) for t in base.trees if t not in replaced}
+
+
+def _includes(
+    data: dict[str, Any], chk: _Checker, including: tuple[str, ...]
+) -> TreeDocument | None:
+    """The trees of the files named by ``include``, merged in order (later ones win)."""
+    raw = data.get("include")
+    if raw is None:
+        return None
+    names = [raw] if isinstance(raw, str) else raw
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        chk.error(("include",), None, "include names a tree file or a list of them")
+        return None
+    here = Path(chk.path).resolve()
+    merged: TreeDocument | None = None
+    for i, name in enumerate(names):
+        where: tuple[str | int, ...] = ("include", i) if isinstance(raw, list) else ("include",)
+        target = (here.parent / name).resolve()
+        if str(target) in (*including, str(here)):
+            chain = " -> ".join(Path(p).name for p in (*including, str(here), str(target)))
+            chk.error(where, None, f"include cycle: {chain}", "a file may not include itself")
+            continue
+        if not target.is_file():
+            chk.error(where, None, f"included file '{name}' not found", f"looked for {target}")
+            continue
+        shown = str(Path(chk.path).parent / name)
+        doc, errors = check_tree_file(shown, _including=(*including, str(here)))
+        if errors:
+            chk.errors.extend(errors)
+            continue
+        assert doc is not None
+        if merged is None:
+            merged = dataclasses.replace(doc, sources={t: doc.source(t) for t in doc.trees})
+        else:
+            merged = dataclasses.replace(
+                merged,
+                main=doc.main,
+                trees={**merged.trees, **doc.trees},
+                ports={**merged.ports, **doc.ports},
+                tree_descriptions={**merged.tree_descriptions, **doc.tree_descriptions},
+                description=doc.description or merged.description,
+                sources={
+                    **{t: merged.source(t) for t in merged.trees},
+                    **{t: doc.source(t) for t in doc.trees},
+                },
+            )
+    return merged
+
+
+def _recheck_included(
+    base: TreeDocument,
+    bodies: dict[str, dict[str, Any]],
+    declared: dict[str, dict[str, str]],
+    chk: _Checker,
+) -> None:
+    """An included tree's SubTree nodes against the ports of the trees this file replaces."""
+    for tname, root in base.trees.items():
+        if tname in bodies:
+            continue
+        for node in _subtree_nodes(root):
+            if node.tree not in bodies:
+                continue
+            problems = _remap_problems(node, declared.get(node.tree or "", {}))
+            for problem, fix in problems:
+                chk.error(
+                    ("trees", node.tree or ""),
+                    node.path,
+                    f"{problem} (in {base.path}, line {node.line})",
+                    fix,
+                )
 
 
 @dataclasses.dataclass
@@ -320,7 +412,6 @@ class _Context:
         if not isinstance(remap, dict):
             chk.error((*where, "remap"), path, "remap maps subtree ports to '{parent_key}'")
             remap = {}
-        declared = self.declared.get(tree, {})
         for key, value in remap.items():
             if not is_reference(value) and not isinstance(value, _LITERAL_TYPES):
                 chk.error(
@@ -329,23 +420,7 @@ class _Context:
                     f"remap value {value!r} of '{key}' is neither a key nor a literal",
                     "write '{key}' or a number, a boolean or a string",
                 )
-            if declared and key not in declared:
-                chk.error(
-                    (*where, "remap", key),
-                    path,
-                    f"subtree '{tree}' has no port '{key}'",
-                    did_you_mean(str(key), declared),
-                )
-        for pname, text in declared.items():
-            if text.startswith("in") and not text.startswith("inout") and pname not in remap:
-                chk.error(
-                    (*where, "remap") if "remap" in raw else where,
-                    path,
-                    f"input port '{pname}' of subtree '{tree}' is not remapped",
-                    f"add '{pname}: \"{{{pname}}}\"' to remap ({text})",
-                    line=None if "remap" in raw else line,
-                )
-        return NodeSpec(
+        spec = NodeSpec(
             type="SubTree",
             name=name,
             path=path,
@@ -354,6 +429,20 @@ class _Context:
             remap={str(k): v for k, v in remap.items()},
             description=description,
         )
+        for (problem, fix), key in zip(
+            *_remap_problems_at(spec, self.declared.get(tree, {})), strict=True
+        ):
+            if key is None:
+                chk.error(
+                    (*where, "remap") if "remap" in raw else where,
+                    path,
+                    problem,
+                    fix,
+                    line=None if "remap" in raw else line,
+                )
+            else:
+                chk.error((*where, "remap", key), path, problem, fix)
+        return spec
 
     # ----------------------------------------------------------------------- nodes
 
@@ -566,6 +655,34 @@ class _Context:
         return self.planners[kind]
 
 
+def _remap_problems_at(
+    node: NodeSpec, declared: dict[str, str]
+) -> tuple[list[tuple[str, str]], list[str | None]]:
+    """Problems of a SubTree's remaps against its tree's ports, each with the remap key."""
+    problems: list[tuple[str, str]] = []
+    keys: list[str | None] = []
+    for key in node.remap:
+        if declared and key not in declared:
+            problems.append(
+                (f"subtree '{node.tree}' has no port '{key}'", did_you_mean(str(key), declared))
+            )
+            keys.append(key)
+    for pname, text in declared.items():
+        if text.startswith("in") and not text.startswith("inout") and pname not in node.remap:
+            problems.append(
+                (
+                    f"input port '{pname}' of subtree '{node.tree}' is not remapped",
+                    f"add '{pname}: \"{{{pname}}}\"' to remap ({text})",
+                )
+            )
+            keys.append(None)
+    return problems, keys
+
+
+def _remap_problems(node: NodeSpec, declared: dict[str, str]) -> list[tuple[str, str]]:
+    return _remap_problems_at(node, declared)[0]
+
+
 def _literal_problem(value: Any, info: PortInformation) -> str | None:
     """Why ``value`` cannot be the literal of a port of that type, or ``None``."""
     want = info.data_type
@@ -585,8 +702,11 @@ def _literal_problem(value: Any, info: PortInformation) -> str | None:
     return None if ok else f"expects {name}, got literal {value!r}"
 
 
-def _check_recursion(doc: TreeDocument, chk: _Checker) -> None:
-    """Report each subtree cycle once, at the SubTree node that closes it."""
+def _check_recursion(doc: TreeDocument, chk: _Checker, *, local: set[str] | None = None) -> None:
+    """Report each subtree cycle once, at the SubTree node that closes it.
+
+    A cycle closed in an included tree (``local`` names this file's own trees) is reported
+    at the tree of this file that creates it."""
     uses: dict[str, list[NodeSpec]] = {
         t: list(_subtree_nodes(root)) for t, root in doc.trees.items()
     }
@@ -600,12 +720,14 @@ def _check_recursion(doc: TreeDocument, chk: _Checker) -> None:
                 continue
             if state.get(target) == 1:
                 chain = " -> ".join((*stack[stack.index(target) :], target))
+                mine = local is None or tree in local
+                culprit = next((t for t in stack if local is None or t in local), tree)
                 chk.error(
-                    None,
+                    None if mine else ("trees", culprit),
                     node.path,
                     f"recursive subtree: {chain}",
                     "a tree may not contain itself; factor the shared part into another tree",
-                    line=node.line,
+                    line=node.line if mine else None,
                 )
             elif target not in state:
                 visit(target, (*stack, target))

@@ -121,6 +121,11 @@ class TreeDocument:
     """Per tree, each declared port as written: ``"in: robot datum"``."""
     description: str = ""
     tree_descriptions: dict[str, str] = dataclasses.field(default_factory=dict)
+    sources: dict[str, str] = dataclasses.field(default_factory=dict)
+    """The file each tree comes from, when it is not :attr:`path` (``include``)."""
+
+    def source(self, tree: str) -> str:
+        return self.sources.get(tree, self.path)
 
     def tree_ports(self, tree: str) -> dict[str, TreePort]:
         out: dict[str, TreePort] = {}

@@ -309,8 +309,12 @@ def check_xml_file(path: str | Path) -> tuple[TreeDocument | None, list[TreeErro
     """Like :func:`loader.check_tree_file`, for a BehaviorTree.CPP XML file."""
     try:
         text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        return None, [TreeError("file not found", file=str(path), fix="check the path")]
     except OSError as exc:
         return None, [TreeError(f"cannot read file: {exc.strerror}", file=str(path))]
+    except UnicodeDecodeError:
+        return None, [TreeError("not a UTF-8 text file", file=str(path), fix="give an XML file")]
     try:
         data, lines = xml_to_data(text, path=str(path))
     except TreeError as exc:

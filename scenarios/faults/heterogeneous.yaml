@@ -1,0 +1,26 @@
+# Heterogeneous robots (the capability need, left out by the paper): T1 needs 4 robots that can
+# lift, T3 needs 2 with a camera; robots carry what they have.
+# Canvas 1500 x 900 px, y grows downwards; one tick is a 0.1 s cycle; step 10 px.
+name: heterogeneous
+description: "Capabilities: selection honours what each task requires."
+seed: 1
+tick_limit: 3000
+law: T+Low_E
+tree: trees/sass.yaml
+planners: {selection: linear-partition, formation: distance-matrix, routing: priority-stop-go}
+world: {width: 1500, height: 900, dt: 0.1}
+robots:
+  radius: 10
+  step: 10
+  comm_range: 1500
+  battery: {distribution: normal, mean: 90, std: 10}
+  capabilities: [[lift], [], [], [lift], [camera], [], [lift], [], [], [lift, camera], [], [], [lift], [], [camera], [lift], [], [], [lift], [camera]]
+  positions: [[55, 447], [127, 465], [139, 710], [57, 311], [125, 325], [124, 103], [132, 626],
+              [56, 677], [58, 527], [118, 382], [59, 380], [57, 758], [131, 245], [58, 235],
+              [121, 163], [63, 98], [127, 546], [54, 606], [131, 778], [66, 165]]
+energy: {move: 0.1, idle: 0.04, comm_round: 0.01}
+comm: {loss: 0.0, max_rounds: 50}
+tasks:
+  - {id: 1, center: [325, 475], radius: 200, duration: 400, min_robots: 4, capabilities: [lift], release: {tick: 50}}
+  - {id: 2, center: [1200, 700], radius: 100, duration: 100, release: {tick: 50}}
+  - {id: 3, center: [1075, 175], radius: 70, duration: 100, min_robots: 2, capabilities: [camera], release: {tick: 50}}
