@@ -161,7 +161,10 @@ def test_plot_and_report_of_a_small_sweep(tmp_path: Path) -> None:
     ]
     for p in written:
         assert p.stat().st_size > 1000
-    assert b"<svg" in (out / "figures" / "tiny-table.svg").read_bytes()
+    svg = (out / "figures" / "tiny-table.svg").read_bytes()
+    assert b"<svg" in svg
+    plot_directory(out, formats=("svg",))
+    assert (out / "figures" / "tiny-table.svg").read_bytes() == svg  # reproducible bytes
     report = write_report(out).read_text(encoding="utf-8")
     assert "## The claims" in report
     assert "## Table II" in report
@@ -252,3 +255,22 @@ def test_report_says_not_supported_when_the_laws_swap(tmp_path: Path) -> None:
     assert "**contradicted**" in text
     assert "communication share 3.0 %" in text
     assert "identical" in text  # T+Low_E and T+High_E gave the same numbers in every seed
+
+
+def test_a_trial_shared_by_two_experiments_runs_once_and_shows_in_both(tmp_path: Path) -> None:
+    one = SWEEP.replace("seeds: [1, 2]", "seeds: [1]").split("figures:")[0]
+    (tmp_path / "a.yaml").write_text(one, encoding="utf-8")
+    (tmp_path / "b.yaml").write_text(one.replace("name: tiny", "name: again"), encoding="utf-8")
+    (tmp_path / "s.yaml").write_text("format: 1\ninclude: [a.yaml, b.yaml]\n", encoding="utf-8")
+    out = tmp_path / "out"
+    outcome = run_suite(
+        load_suite(tmp_path / "s.yaml"), out, backend=LocalBackend(workers=2), progress=False
+    )
+    assert (outcome.total, outcome.ran) == (3, 3)
+    rows = _csv(out)
+    assert [r["experiment"] for r in rows] == ["tiny"] * 3 + ["again"] * 3
+    for a, b in zip(rows[:3], rows[3:], strict=True):
+        assert a["trial_id"] == b["trial_id"]
+        assert {k: v for k, v in a.items() if k != "experiment"} == {
+            k: v for k, v in b.items() if k != "experiment"
+        }

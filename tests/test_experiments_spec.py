@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 from pathlib import Path
@@ -11,6 +12,8 @@ import pytest
 from sass_bt.errors import SassError
 from sass_bt.experiments import load_suite
 from sass_bt.experiments.trial import trial_id
+from sass_bt.scenario import build_scenario
+from sass_bt.yamlio import load_yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 EXPERIMENTS = ROOT / "scenarios" / "experiments"
@@ -34,23 +37,37 @@ def write(tmp_path: Path, text: str, name: str = "exp.yaml") -> Path:
 
 
 @pytest.mark.parametrize(
-    ("name", "experiments", "trials"),
+    ("name", "experiments", "trials", "unique"),
     [
-        ("static", 1, 50),
-        ("scale", 1, 40),
-        ("laws", 1, 50),
-        ("task-order", 1, 60),
-        ("dynamic", 1, 90),
-        ("paper", 5, 290),
+        ("static", 1, 50, 50),
+        ("scale", 1, 40, 40),
+        ("laws", 1, 50, 50),
+        ("task-order", 1, 60, 60),
+        ("dynamic", 1, 90, 90),
+        # task order 123 is the static case's own order: those 20 trials are run once
+        ("paper", 5, 290, 270),
     ],
 )
-def test_paper_experiment_files_load(name: str, experiments: int, trials: int) -> None:
+def test_paper_experiment_files_load(name: str, experiments: int, trials: int, unique: int) -> None:
     suite = load_suite(EXPERIMENTS / f"{name}.yaml")
     assert len(suite.experiments) == experiments
     assert all(len(e.seeds) == 10 for e in suite.experiments)
     ids = [t.trial_id for t in suite.trials()]
     assert len(ids) == trials
-    assert len(set(ids)) == trials
+    assert len(set(ids)) == unique
+
+
+def test_the_same_simulation_has_the_same_id_in_every_file() -> None:
+    static = {
+        (t.label, t.seed): t.trial_id for t in load_suite(EXPERIMENTS / "static.yaml").trials()
+    }
+    order = {
+        (t.label, t.seed): t.trial_id for t in load_suite(EXPERIMENTS / "task-order.yaml").trials()
+    }
+    assert order[("distance-matrix 123", 3)] == static[("Low_E", 3)]
+    assert order[("cata-u 123", 3)] == static[("CATA_U", 3)]
+    assert order[("distance-matrix 231", 3)] not in static.values()
+    assert static[("Low_E", 3)] != static[("Low_E", 4)]
 
 
 def test_dynamic_has_the_nine_rows_of_table_ii() -> None:
@@ -81,12 +98,18 @@ def test_axes_edit_the_scenario(tmp_path: Path) -> None:
     assert data["tick_limit"] == 60
 
 
-def test_trial_ids_are_stable_and_seed_dependent() -> None:
-    data = {"name": "x", "law": "Low_E", "tasks": [{"id": 1}]}
-    assert trial_id("static", data, 1) == trial_id("static", dict(reversed(data.items())), 1)
-    assert trial_id("static", data, 1) != trial_id("static", data, 2)
-    assert trial_id("static", data, 1) != trial_id("laws", data, 1)
-    assert trial_id("static", data, 1) == "50eacc6bf6753352"  # golden: ids survive releases
+def test_trial_ids_ignore_names_and_follow_what_the_run_depends_on(tmp_path: Path) -> None:
+    base = load_suite(write(tmp_path, GOOD)).trials()
+    renamed = load_suite(
+        write(tmp_path, GOOD.replace("name: tiny", "name: renamed\ndescription: same runs"))
+    ).trials()
+    assert [t.trial_id for t in renamed] == [t.trial_id for t in base]
+    longer = load_suite(write(tmp_path, GOOD.replace("tick_limit: 60", "tick_limit: 61")))
+    assert not {t.trial_id for t in longer.trials()} & {t.trial_id for t in base}
+    data, _ = load_yaml(ROOT / "scenarios" / "r5-t1.yaml")
+    scenario = build_scenario(data, path=str(ROOT / "scenarios" / "r5-t1.yaml"), seed=1)
+    assert trial_id(scenario) == trial_id(dataclasses.replace(scenario, name="other"))
+    assert trial_id(scenario) != trial_id(dataclasses.replace(scenario, law="High_E"))
 
 
 def test_suite_seeds_replace_the_included(tmp_path: Path) -> None:
@@ -142,6 +165,12 @@ BAD = [
     ),
     ("  law: [Low_E, High_E]", "  law: Low_E: High_E", 7, "YAML syntax error"),
     ("  law: [Low_E, High_E]", "  law: [Low_E, Low_E]", 7, "lists 'Low_E' twice"),
+    (
+        "sweep:\n  law: [Low_E, High_E]",
+        "sweep:\n  - {law: Low_E}\n  - {law: Low_E, task_order: '1'}",
+        8,
+        "cell 'Low_E 1' makes the same simulation as cell 'Low_E'",
+    ),
     (
         "metrics: [conflicts.total, energy.total]",
         "figures: [{name: f, metrics: [ticks]}]\nmetrics: [energy.total]",

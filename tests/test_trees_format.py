@@ -108,7 +108,7 @@ EXPECTED = {
     ),
     "unknown_planner.yaml": (
         13,
-        "Robot/tick/plan",
+        "Robot/tick/execute",
         "unknown formation planner 'cata_u'",
         "did you mean 'cata-u'?",
     ),

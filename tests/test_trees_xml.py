@@ -304,4 +304,4 @@ def test_nodes_xml_is_a_tree_nodes_model(capsys: pytest.CaptureFixture[str]) -> 
         "FailureIsSuccess",
     }
     assert ids == expected
-    assert model.find("Action[@ID='PlanFormation']/input_port[@name='planner']") is not None
+    assert model.find("Action[@ID='ExecuteFormation']/input_port[@name='planner']") is not None

@@ -83,7 +83,7 @@ trees:
                     - type: PlanSelection
                       name: plan
                       ports: {data: "{data}", tasks: "{tasks}", level: "{level}",
-                              queue: "{queue}", plan: "{plan}"}
+                              queue: "{queue}", plan: "{plan}", ranked: "{ranked}"}
                     - type: Negotiate
                       name: negotiate
                       ports: {queue: "{queue}", plan: "{plan}", epoch: "{epoch}",
@@ -97,7 +97,7 @@ trees:
             - {type: AdoptOwnPlan, name: adopt_own_plan, ports: {stage: selection}}
         - type: ExecuteSelection
           name: execute
-          ports: {plan: "{plan}", task: "{task}", group: "{group}"}
+          ports: {ranked: "{ranked}", tasks: "{tasks}", task: "{task}", group: "{group}"}
 
   Formation:
     ports: {self: "in: robot datum", tasks: "in: released tasks", epoch: "in: plan epoch",
@@ -127,7 +127,8 @@ trees:
                     - type: PlanFormation
                       name: plan
                       ports: {data: "{data}", tasks: "{tasks}", task: "{task}",
-                              level: "{level}", queue: "{queue}", plan: "{plan}"}
+                              level: "{level}", queue: "{queue}", plan: "{plan}",
+                              ranked: "{ranked}"}
                     - type: Negotiate
                       name: negotiate
                       ports: {queue: "{queue}", plan: "{plan}", epoch: "{epoch}",
@@ -141,8 +142,7 @@ trees:
             - {type: AdoptOwnPlan, name: adopt_own_plan, ports: {stage: formation}}
         - type: ExecuteFormation
           name: execute
-          ports: {plan: "{plan}", queue: "{queue}", tasks: "{tasks}", task: "{task}",
-                  goal: "{goal}"}
+          ports: {ranked: "{ranked}", tasks: "{tasks}", task: "{task}", goal: "{goal}"}
 
   Routing:
     ports: {self: "in: robot datum", goal: "in: formation vertex", epoch: "in: plan epoch"}

@@ -30,46 +30,46 @@ def _ids(robots: tuple[RobotInfo, ...]) -> tuple[int, ...]:
 
 
 class PlanSelection(SassBehaviour):
-    """Plan: sort the gathered robots by the needs order, split them into task groups."""
+    """Plan: sort the gathered robots by the needs order (Alg. 2) into this robot's queue.
 
-    PLANNER_KIND = "selection"
-    DESCRIPTION = "Sorts robots by the priority law and partitions them into task groups."
+    The queue is what the group negotiates; the partition itself is the atomic operation
+    that ``ExecuteSelection`` runs on the agreed queue.
+    """
+
+    DESCRIPTION = "Sorts the gathered robots by the priority law into a priority queue."
     INPUT_PORTS = {
         "data": Port(tuple, description="robot data held"),
         "tasks": Port(tuple, description="released tasks, most urgent first"),
         "level": Port(int, default_value=0, description="needs-order keys in use minus one"),
-        "planner": Port(
-            str, default_value="", description="selection planner id ('' = scenario's)"
-        ),
     }
     OUTPUT_PORTS = {
         "queue": Port(tuple, description="priority queue (robot ids)"),
-        "plan": Port(object, description="SelectionPlan or Infeasible"),
+        "plan": Port(int, description="digest of the queue's data and the tasks"),
+        "ranked": Port(tuple, description="robot data in queue order"),
     }
 
     def update(self) -> S:
         io = self.io
         io.stage = "selection"
-        queue = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
-        tasks: tuple[TaskInfo, ...] = self.get_input("tasks")
-        planner = self.get_input("planner")
-        plan = io.plan("selection", SelectionRequest(robots=queue, tasks=tasks), planner)
-        # Robots that cannot staff every task (a partition, losses) staff the most urgent
-        # ones they can, and say which they could not.
-        while isinstance(plan, Infeasible) and len(tasks) > 1:
-            io.report("infeasible.selection", key=plan.reason)
-            tasks = tasks[:-1]
-            plan = io.plan("selection", SelectionRequest(robots=queue, tasks=tasks), planner)
-        self._set_output("queue", _ids(queue))
-        self._set_output("plan", plan)
+        ranked = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
+        self._set_output("queue", _ids(ranked))
+        self._set_output("plan", hash((ranked, self.get_input("tasks"))))
+        self._set_output("ranked", ranked)
         return S.SUCCESS
 
 
 class ExecuteSelection(SassBehaviour):
-    """Execute: join the group the agreed plan gives this robot."""
+    """Execute: partition the agreed queue into task groups and join this robot's group."""
 
-    DESCRIPTION = "Joins the task group of the agreed selection plan."
-    INPUT_PORTS = {"plan": Port(object, description="agreed SelectionPlan")}
+    PLANNER_KIND = "selection"
+    DESCRIPTION = "Partitions the agreed queue into task groups; joins this robot's group."
+    INPUT_PORTS = {
+        "ranked": Port(tuple, description="robot data in agreed queue order"),
+        "tasks": Port(tuple, description="released tasks, most urgent first"),
+        "planner": Port(
+            str, default_value="", description="selection planner id ('' = scenario's)"
+        ),
+    }
     OUTPUT_PORTS = {
         "task": Port(int, description="task id, 0 = none"),
         "group": Port(tuple, description="robot ids of this robot's group"),
@@ -77,7 +77,16 @@ class ExecuteSelection(SassBehaviour):
 
     def update(self) -> S:
         io = self.io
-        plan = self.get_input("plan")
+        ranked = self.get_input("ranked")
+        tasks: tuple[TaskInfo, ...] = self.get_input("tasks")
+        planner = self.get_input("planner")
+        plan = io.plan("selection", SelectionRequest(robots=ranked, tasks=tasks), planner)
+        # Robots that cannot staff every task (a partition, losses) staff the most urgent
+        # ones they can, and say which they could not.
+        while isinstance(plan, Infeasible) and len(tasks) > 1:
+            io.report("infeasible.selection", key=plan.reason)
+            tasks = tasks[:-1]
+            plan = io.plan("selection", SelectionRequest(robots=ranked, tasks=tasks), planner)
         if isinstance(plan, Infeasible):
             io.report("infeasible.selection", key=plan.reason)
             self._set_output("task", 0)
@@ -152,67 +161,71 @@ def _task(tasks: tuple[TaskInfo, ...], tid: int) -> TaskInfo | None:
 
 
 class PlanFormation(SassBehaviour):
-    """Plan: build the group's matrix over the formation vertices and walk the agreed queue."""
+    """Plan: sort the group by the needs order (Alg. 2) into this robot's queue."""
 
-    PLANNER_KIND = "formation"
-    DESCRIPTION = "Assigns group members to polygon vertices (first North, clockwise)."
+    DESCRIPTION = "Sorts the group's members by the priority law into a priority queue."
     INPUT_PORTS = {
         "data": Port(tuple, description="group members' data"),
         "tasks": Port(tuple, description="released tasks"),
         "task": Port(int, description="this robot's task id"),
         "level": Port(int, default_value=0, description="needs-order keys in use minus one"),
-        "planner": Port(
-            str, default_value="", description="formation planner id ('' = scenario's)"
-        ),
     }
     OUTPUT_PORTS = {
         "queue": Port(tuple, description="group priority queue (robot ids)"),
-        "plan": Port(object, description="FormationPlan or Infeasible"),
+        "plan": Port(int, description="digest of the queue's data"),
+        "ranked": Port(tuple, description="members' data in queue order"),
     }
 
     def update(self) -> S:
         io = self.io
         io.stage = "formation"
-        task = _task(self.get_input("tasks"), self.get_input("task"))
-        if task is None:
+        if _task(self.get_input("tasks"), self.get_input("task")) is None:
             return S.FAILURE
-        robots = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
-        verts = formation_vertices(task, len(robots), max(r.radius for r in robots), io.wrecks())
-        request = FormationRequest(
-            task=task,
-            robots=robots,
-            vertices=tuple((float(x), float(y)) for x, y in verts),
-            speed=io.step_length,
-        )
-        self._set_output("queue", _ids(robots))
-        self._set_output("plan", io.plan("formation", request, self.get_input("planner")))
+        ranked = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
+        self._set_output("queue", _ids(ranked))
+        self._set_output("plan", hash(ranked))
+        self._set_output("ranked", ranked)
         return S.SUCCESS
 
 
 class ExecuteFormation(SassBehaviour):
-    """Execute: take the vertex the agreed plan gives this robot as its goal."""
+    """Execute: every member builds the same distance (utility) matrix over the polygon and
+    walks the agreed queue; this robot takes the vertex that gives it as its goal."""
 
-    DESCRIPTION = "Takes the agreed formation vertex as this robot's goal."
+    PLANNER_KIND = "formation"
+    DESCRIPTION = "Assigns the agreed queue to polygon vertices; takes this robot's vertex."
     INPUT_PORTS = {
-        "plan": Port(object, description="agreed FormationPlan"),
-        "queue": Port(tuple, description="agreed group queue"),
+        "ranked": Port(tuple, description="members' data in agreed queue order"),
         "tasks": Port(tuple, description="released tasks"),
         "task": Port(int, description="this robot's task id"),
+        "planner": Port(
+            str, default_value="", description="formation planner id ('' = scenario's)"
+        ),
     }
     OUTPUT_PORTS = {"goal": Port(tuple, description="formation vertex (x, y)")}
 
     def update(self) -> S:
         io = self.io
-        plan = self.get_input("plan")
+        ranked: tuple[RobotInfo, ...] = self.get_input("ranked")
         task = _task(self.get_input("tasks"), self.get_input("task"))
-        if isinstance(plan, Infeasible) or task is None:
-            io.report("infeasible.formation", key=getattr(plan, "reason", "no task"))
+        if task is None:
+            io.report("infeasible.formation", key="no task")
+            io.command((0.0, 0.0))
+            return S.RUNNING
+        verts = formation_vertices(task, len(ranked), max(r.radius for r in ranked), io.wrecks())
+        request = FormationRequest(
+            task=task,
+            robots=ranked,
+            vertices=tuple((float(x), float(y)) for x, y in verts),
+            speed=io.step_length,
+        )
+        plan = io.plan("formation", request, self.get_input("planner"))
+        if isinstance(plan, Infeasible):
+            io.report("infeasible.formation", key=plan.reason)
             io.command((0.0, 0.0))
             return S.RUNNING
         assert isinstance(plan, FormationPlan)
-        queue = self.get_input("queue")
-        verts = formation_vertices(task, len(queue), io.radius, io.wrecks())
-        v = plan.assignment[queue.index(io.id)]
+        v = plan.assignment[_ids(ranked).index(io.id)]
         goal = (float(verts[v][0]), float(verts[v][1]))
         io.report("contested.formation", key=(io.epoch(), task.id), count=plan.conflicts)
         io.set_assignment(task.id, goal)

@@ -34,7 +34,9 @@ def cmd_check(args: argparse.Namespace) -> int:
         for c in e.cells:
             axes = ", ".join(f"{k}={v}" for k, v in c.axes.items())
             print(f"  [{c.index}] {c.label}: {axes}")
-    print(f"{suite.name}: {total} trials")
+    unique = len({t.trial_id for t in suite.trials()})
+    shared = f" ({total - unique} shared between experiments, run once)" if unique < total else ""
+    print(f"{suite.name}: {unique} trials{shared}")
     return 0
 
 

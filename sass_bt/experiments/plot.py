@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
 
@@ -38,7 +39,9 @@ def plot_directory(
             )
             for fmt in formats:
                 path = out / f"{exp['name']}-{spec['name']}.{fmt}"
-                fig.savefig(path, dpi=150, bbox_inches="tight", metadata=_metadata(fmt))
+                # fixed SVG element ids: the same results give the same bytes
+                with matplotlib.rc_context({"svg.hashsalt": "sass-bt"}):
+                    fig.savefig(path, dpi=150, bbox_inches="tight", metadata=_metadata(fmt))
                 written.append(path)
     return written
 

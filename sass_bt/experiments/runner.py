@@ -99,8 +99,6 @@ def run_suite(
     out = Path(out)
     trials = suite.trials()
     ids = [t.trial_id for t in trials]
-    if len(set(ids)) != len(ids):
-        raise AssertionError("two trials share an id")  # the spec forbids duplicate cells
     start = time.perf_counter()
     with TrialStore(out) as store:
         records = store.records()
@@ -109,8 +107,10 @@ def run_suite(
             rec = records.get(trial_id)
             return rec is None or (retry_errors and rec.get("status") == ERROR)
 
-        todo = [t for t in trials if pending(t.trial_id)]
-        already = len(trials) - len(todo)
+        # Experiments of a suite may share a trial (the same simulation): run it once.
+        unique = list({t.trial_id: t for t in reversed(trials)}.values())
+        todo = [t for t in unique if pending(t.trial_id)]
+        already = len(unique) - len(todo)
         _log_run(
             out,
             suite,
@@ -129,7 +129,7 @@ def run_suite(
         # time-left estimate (mean rate so far) holds from the start.
         todo.sort(key=lambda t: t.trial_id)
         bar = tqdm(
-            total=len(trials),
+            total=len(unique),
             initial=already,
             desc=suite.name,
             unit="trial",
@@ -173,10 +173,10 @@ def run_suite(
                 },
                 finish=True,
             )
-    errors = sum(1 for t in trials if records.get(t.trial_id, {}).get("status") == ERROR)
+    errors = sum(1 for t in unique if records.get(t.trial_id, {}).get("status") == ERROR)
     return RunOutcome(
         out=out,
-        total=len(trials),
+        total=len(unique),
         already=already,
         ran=ran,
         errors=errors,

@@ -39,7 +39,7 @@ from ..trees import load_tree_file
 from ..yamlio import Located, line_of, load_yaml
 from . import axes as axes_mod
 from .metrics import METRICS
-from .trial import Trial, canonical, trial_id
+from .trial import Trial, trial_id
 
 FORMAT = 1
 FIGURE_KINDS = ("bar", "table")
@@ -85,6 +85,8 @@ class Cell:
     axes: dict[str, Any]
     scenario_path: str
     data: dict[str, Any]
+    ids: dict[int, str]
+    """The trial id of each seed."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -101,7 +103,7 @@ class Experiment:
     def trials(self) -> list[Trial]:
         return [
             Trial(
-                trial_id=trial_id(self.name, cell.data, seed),
+                trial_id=cell.ids[seed],
                 experiment=self.name,
                 cell=cell.index,
                 label=cell.label,
@@ -332,7 +334,7 @@ def _experiment(
     base = top.get("scenario")
     if base is not None and not isinstance(base, str):
         raise f.fail(("scenario",), f"expected a scenario file name, got {base!r}", "write a path")
-    cells, used = _cells(f, grids, base, over, (seeds or own_seeds)[0])
+    cells, used = _cells(f, grids, base, over, seeds or own_seeds)
     figures = _figures(f, top.get("figures"), metrics, used)
     return Experiment(
         name=name,
@@ -453,7 +455,7 @@ def _cells(
     grids: list[_Grid],
     base: str | None,
     overrides: dict[str, Any],
-    seed: int,
+    seeds: tuple[int, ...],
 ) -> tuple[tuple[Cell, ...], tuple[str, ...]]:
     cells: list[Cell] = []
     used: list[str] = []
@@ -464,12 +466,12 @@ def _cells(
         used.extend(a for a in grid.values if a not in used)
         for axes in _combinations(grid.values):
             label = _label(f, where, grid.label, axes)
-            data, path = _cell_scenario(f, where, base, axes, overrides, seed, label)
-            key = canonical(data)
+            data, path, ids = _cell_scenario(f, where, base, axes, overrides, seeds, label)
+            key = ids[seeds[0]]
             if key in seen:
                 raise f.fail(
                     where,
-                    f"cell '{label}' makes the same scenario as cell '{seen[key][1]}'",
+                    f"cell '{label}' makes the same simulation as cell '{seen[key][1]}'",
                     "each cell may appear once in the sweep",
                 )
             seen[key] = (len(cells), label)
@@ -480,7 +482,7 @@ def _cells(
                     "give each grid a 'label' template that tells its cells apart",
                 )
             labels[label] = len(cells)
-            cells.append(Cell(len(cells), label, axes, path, data))
+            cells.append(Cell(len(cells), label, axes, path, data, ids))
     return tuple(cells), tuple(used)
 
 
@@ -490,9 +492,9 @@ def _cell_scenario(
     base: str | None,
     axes: dict[str, Any],
     overrides: dict[str, Any],
-    seed: int,
+    seeds: tuple[int, ...],
     label: str,
-) -> tuple[dict[str, Any], str]:
+) -> tuple[dict[str, Any], str, dict[int, str]]:
     name = axes.get("scenario", base)
     at: Where = (*where, "scenario") if "scenario" in axes else ("scenario",)
     if name is None:
@@ -509,19 +511,25 @@ def _cell_scenario(
         axes_mod.apply_axes(data, axes)
     except axes_mod.AxisValueError as exc:
         raise f.fail(where, f"cell '{label}': {exc.problem}", exc.fix) from None
+    ids: dict[int, str] = {}
     try:
-        scenario = build_scenario(data, path=shown, seed=seed)
-        tree = resolve_path(scenario.tree, shown)
-        if not tree.is_file():
-            raise SassError(f"tree file '{scenario.tree}' not found", fix="check the tree path")
-        _tree_ok(str(tree))
-        for kind, planner in scenario.planners.items():
-            registry.create(kind, planner, scenario.planner_params.get(kind))
+        for seed in seeds:
+            scenario = build_scenario(data, path=str(target.resolve()), seed=seed)
+            if not ids:  # the tree and the planners do not depend on the seed
+                tree = resolve_path(scenario.tree, scenario.path)
+                if not tree.is_file():
+                    raise SassError(
+                        f"tree file '{scenario.tree}' not found", fix="check the tree path"
+                    )
+                _tree_ok(str(tree))
+                for kind, planner in scenario.planners.items():
+                    registry.create(kind, planner, scenario.planner_params.get(kind))
+            ids[seed] = trial_id(scenario)
     except SassError as exc:
         raise f.fail(
             where, f"cell '{label}' does not make a runnable scenario: {exc}", None
         ) from None
-    return data, shown
+    return data, shown, ids
 
 
 def _shown_path(target: Path) -> str:

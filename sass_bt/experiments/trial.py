@@ -2,11 +2,13 @@
 
 :func:`run_trial` never raises for a failing run: the error becomes part of the record, so
 one bad trial does not stop a sweep. Everything in a record except ``elapsed_s`` and
-``worker`` is a function of the trial alone, whichever process or machine ran it.
+``worker`` is a function of the trial alone, whichever process or machine ran it. A record
+holds every metric, whatever the experiment keeps, so the trial can serve any file.
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
@@ -15,7 +17,12 @@ import socket
 import time
 import traceback
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+from ..scenario import PROJECT_ROOT
+
+if TYPE_CHECKING:
+    from ..scenario import Scenario
 
 ERROR = "error"
 
@@ -37,9 +44,42 @@ def canonical(value: Any) -> str:
     return json.dumps(value, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
 
 
-def trial_id(experiment: str, data: dict[str, Any], seed: int) -> str:
-    """A stable id: the hash of the experiment's name, the cell's full scenario and the seed."""
-    text = canonical({"experiment": experiment, "scenario": data, "seed": seed})
+def _plain(value: Any) -> Any:
+    """``value`` as JSON types: dataclasses, arrays, tuples and sets included."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: _plain(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (frozenset, set)):
+        return sorted(_plain(v) for v in value)
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    return value
+
+
+def scenario_key(scenario: Scenario) -> dict[str, Any]:
+    """What a run depends on: the built scenario, its seed included, without its name."""
+    from ..scenario import resolve_path
+
+    key = _plain(scenario)
+    for cosmetic in ("name", "path"):
+        key.pop(cosmetic, None)
+    tree = resolve_path(scenario.tree, scenario.path).resolve()
+    with contextlib.suppress(ValueError):
+        tree = tree.relative_to(PROJECT_ROOT)
+    key["tree"] = str(tree)
+    return key
+
+
+def trial_id(scenario: Scenario) -> str:
+    """A stable id: the hash of the built scenario (seed included).
+
+    Two cells that make the same simulation (``task_order: '123'`` and the default order,
+    say) share one id, so the run is made once and both rows show it.
+    """
+    text = canonical(scenario_key(scenario))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 
 
@@ -68,9 +108,9 @@ def error_record(trial: Trial, error: str, detail: str = "") -> dict[str, Any]:
 
 def run_trial(trial: Trial) -> dict[str, Any]:
     """Run one trial; return its record (metrics, or the error it raised)."""
-    from ..scenario import PROJECT_ROOT, build_scenario
+    from ..scenario import build_scenario
     from ..simulation import Simulation
-    from .metrics import measure
+    from .metrics import METRICS, measure
 
     start = time.perf_counter()
     path = Path(trial.scenario_path)
@@ -79,7 +119,7 @@ def run_trial(trial: Trial) -> dict[str, Any]:
     try:
         scenario = build_scenario(trial.data, path=str(path), seed=trial.seed)
         result = Simulation(scenario).run(progress=False)
-        metrics = measure(result.summary, trial.metrics)
+        metrics = measure(result.summary, tuple(METRICS))  # all: a trial may serve two files
         record = {
             **base_record(trial),
             "status": result.status,

@@ -32,8 +32,8 @@ REQUIRED_PARAMS: dict[str, tuple[str, ...]] = {
 PARALLEL_POLICIES = ("SuccessOnAll", "SuccessOnOne")
 
 PLANNER_KINDS: dict[str, str] = {
-    "PlanSelection": "selection",
-    "PlanFormation": "formation",
+    "ExecuteSelection": "selection",
+    "ExecuteFormation": "formation",
     "ExecuteRoute": "routing",
 }
 """Planner kind of the ``planner`` port of node types that do not say it (``PLANNER_KIND``)."""

@@ -8,7 +8,7 @@ trees:
       name: tick
       params: {memory: true}
       children:
-        - type: PlanFormation
-          name: plan
-          ports: {data: "{data}", tasks: "{tasks}", task: "{task}", planner: cata_u,
-                  queue: "{queue}", plan: "{plan}"}
+        - type: ExecuteFormation
+          name: execute
+          ports: {ranked: "{ranked}", tasks: "{tasks}", task: "{task}", planner: cata_u,
+                  goal: "{goal}"}
