@@ -89,6 +89,7 @@ class Simulation:
             self.trees.append(root)
         self.commands = np.zeros((n, 2))
         self.noticed: dict[int, int] = {}
+        self._kdtree: cKDTree | None = None
         self.plan_of: dict[int, int] = {}
         self._components = 1 << 30
 
@@ -172,9 +173,13 @@ class Simulation:
         self, points: tuple[tuple[float, float], ...], reach: float, exclude: int = -1
     ) -> tuple[tuple[float, float, float], ...]:
         w = self.world
+        if self._kdtree is None:
+            self._kdtree = cKDTree(w.position)
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
-        d = np.sqrt(((w.position[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
-        mask = (d <= reach) & (~self._routing | ~w.alive)
+        near = sorted({j for hit in self._kdtree.query_ball_point(pts, reach) for j in hit})
+        mask = np.zeros(w.n, dtype=bool)
+        mask[near] = True
+        mask &= ~self._routing | ~w.alive
         if exclude >= 0:
             mask[exclude] = False
         return tuple(
@@ -213,6 +218,7 @@ class Simulation:
         self.commands[:] = 0.0
         self._routing[:] = False
         self._update_clearance()
+        self._kdtree = None
         goal_before = w.goal.copy()
         pending = [k for k in np.flatnonzero(w.alive).tolist() if self._awake(k)]
         rounds = self.scenario.negotiation.rounds_per_tick
