@@ -33,7 +33,7 @@ test: $(STAMP) graphviz
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
-	$(BIN)/ruff format --check .
+	$(BIN)/ruff format --check sass_bt planners tests benchmarks
 	$(BIN)/mypy
 
 bench: $(STAMP)
