@@ -60,7 +60,8 @@ def min_distance_during_motion(
     """
     rel = np.asarray(p_a, dtype=float) - np.asarray(p_b, dtype=float)
     vel = np.asarray(d_a, dtype=float) - np.asarray(d_b, dtype=float)
-    rel, vel = np.broadcast_arrays(rel, vel)
+    if rel.shape != vel.shape:
+        rel, vel = np.broadcast_arrays(rel, vel)
     speed2 = np.einsum("...i,...i->...", vel, vel)
     approach = -np.einsum("...i,...i->...", rel, vel)
     with np.errstate(divide="ignore", invalid="ignore"):

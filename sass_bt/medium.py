@@ -8,6 +8,7 @@ each participant its rounds, and fills each participant's inbox with the data it
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 from collections import defaultdict
 from typing import Any
@@ -92,16 +93,29 @@ class Medium:
             st.lost += int(res.lost)
             st.retried += int(res.retried)
             st.incomplete += int(np.count_nonzero(~res.complete)) if hops is None else 0
-            data = [posts[int(k)][0] if int(k) in posts else None for k in idx]
-            ids = (idx + 1).tolist()
+            keys = idx.tolist()
+            pairs = [(k + 1, posts[k][0] if k in posts else None) for k in keys]
             knowledge = res.knowledge & ~relays[None, :]
-            for row, k in enumerate(idx.tolist()):
+            complete = res.complete.tolist()
+            # Robots holding the same set share one tuple of it (a clique's members all do):
+            # each robot's delivery is then its own pair followed by that tuple without it.
+            packed = np.packbits(knowledge, axis=1)
+            held: dict[bytes, tuple[list[int], tuple[tuple[int, Any], ...]]] = {}
+            for row, k in enumerate(keys):
                 if not w.alive[k] or relays[row]:
                     continue
-                cols = np.flatnonzero(knowledge[row]).tolist()
-                items = [(ids[row], data[row])]
-                items.extend((ids[c], data[c]) for c in cols if c != row)
-                self._inbox[(k, topic)] = Delivery(tuple(items), bool(res.complete[row]), len(idx))
+                row_key = packed[row].tobytes()
+                group = held.get(row_key)
+                if group is None:
+                    cols = np.flatnonzero(knowledge[row]).tolist()
+                    group = held[row_key] = (cols, tuple([pairs[c] for c in cols]))
+                cols, known = group
+                at = bisect.bisect_left(cols, row)
+                if at < len(cols) and cols[at] == row:
+                    items = (known[at], *known[:at], *known[at + 1 :])
+                else:
+                    items = (pairs[row], *known)
+                self._inbox[(k, topic)] = Delivery(items, bool(complete[row]), len(idx))
                 delivered.add(k)
         self._posts.clear()
         return delivered

@@ -8,8 +8,12 @@ in use, robots holding the same data always agree.
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 from .planning import RobotInfo
 
@@ -20,6 +24,9 @@ def _battery(resolution: float) -> Callable[[float], float]:
     if resolution <= 0:
         return lambda b: b
     return lambda b: float(int(b // resolution)) * resolution
+
+
+_LAWS_MADE: dict[tuple[Any, ...], list[SortKey]] = {}
 
 
 def law_keys(
@@ -34,7 +41,31 @@ def law_keys(
     With ``stall_patience`` > 0 the basic need also covers time: a robot held still short of
     its goal for that many ticks goes ahead of every robot that was not (longest first),
     whatever the law, so that no set waits on the same head for ever.
+
+    Equal arguments give the same key functions (each robot asks every tick), which lets
+    ``sort_queue`` remember the keys it computed for a datum.
     """
+    made = (law, tuple(task_rank.items()), battery_resolution, stall_patience)
+    keys = _LAWS_MADE.get(made)
+    if keys is None:
+        if len(_LAWS_MADE) >= 64:
+            _LAWS_MADE.clear()
+        keys = _LAWS_MADE[made] = _law_keys(
+            law,
+            task_rank=dict(task_rank),
+            battery_resolution=battery_resolution,
+            stall_patience=stall_patience,
+        )
+    return list(keys)
+
+
+def _law_keys(
+    law: str,
+    *,
+    task_rank: Mapping[int, int],
+    battery_resolution: float,
+    stall_patience: int,
+) -> list[SortKey]:
     gauge = _battery(battery_resolution)
     last = len(task_rank) + 1
 
@@ -81,8 +112,105 @@ def sort_queue(
     first, then the others by id), which differs from robot to robot: that is what makes an
     under-specified sort a conflict for the agreement to find.
     """
-    used = keys[: level + 1]
+    used = tuple(keys[: level + 1])
+    if len(unsorted) >= _LARGE:
+        order = _memo(used).order(unsorted)
+        if order is not None:
+            return operator.itemgetter(*order.tolist())(unsorted)
     return tuple(sorted(unsorted, key=lambda r: tuple(k(r) for k in used)))
+
+
+_LARGE = 64  # below this a plain sort is cheaper than looking keys up
+_MEMO_ROWS = 1 << 17
+
+
+class _KeyMemo:
+    """The sort keys already computed for robot data, found by the datum's identity.
+
+    A group of n robots sorts the same n data n times a round; computing each key once and
+    sorting an array of them is what keeps that affordable. Data are frozen, and the memo
+    holds a reference to every datum it indexes, so an identity is never reused while known.
+    Keys that are not plain numbers (or tuples of them) are left to the generic sort.
+    """
+
+    def __init__(self, used: tuple[SortKey, ...]) -> None:
+        self.used = used
+        self.index: dict[int, int] = {}
+        self.held: list[RobotInfo] = []
+        self.table = np.empty((0, 0))
+        self.width = -1
+
+    def order(self, unsorted: Sequence[RobotInfo]) -> NDArray[np.intp] | None:
+        try:
+            rows = list(map(self.index.__getitem__, map(id, unsorted)))
+        except KeyError:
+            if not self._learn(unsorted):
+                return None
+            rows = list(map(self.index.__getitem__, map(id, unsorted)))
+        keys = self.table[rows]
+        # lexsort is stable and sorts by its last key first: ties keep the robot's order.
+        return np.lexsort(keys.T[::-1])
+
+    def _learn(self, unsorted: Sequence[RobotInfo]) -> bool:
+        fresh: list[RobotInfo] = []
+        seen: set[int] = set()
+        for r in unsorted:
+            if type(r) is not RobotInfo:
+                return False
+            if id(r) not in self.index and id(r) not in seen:
+                seen.add(id(r))
+                fresh.append(r)
+        rows: list[tuple[float, ...]] = []
+        for r in fresh:
+            row = _flat(tuple(k(r) for k in self.used))
+            if row is None or (self.width >= 0 and len(row) != self.width):
+                return False
+            self.width = len(row)
+            rows.append(row)
+        start = len(self.held)
+        if start + len(rows) > _MEMO_ROWS:
+            self.index.clear()
+            self.held.clear()
+            self.table = np.empty((0, 0))
+            start = 0
+        need = start + len(rows)
+        if need > self.table.shape[0]:
+            grown = np.empty((max(need, 2 * self.table.shape[0], 1024), self.width))
+            if start:
+                grown[:start] = self.table[:start]
+            self.table = grown
+        self.table[start:need] = np.array(rows, dtype=float).reshape(len(rows), self.width)
+        for offset, r in enumerate(fresh):
+            self.index[id(r)] = start + offset
+        self.held.extend(fresh)
+        return True
+
+
+def _flat(key: tuple[Any, ...]) -> tuple[float, ...] | None:
+    """A key as the floats it compares by (a nested tuple compares item by item)."""
+    out: list[float] = []
+    for part in key:
+        items = part if type(part) is tuple else (part,)
+        for item in items:
+            if type(item) is not float and type(item) is not int:
+                return None
+            value = float(item)
+            if value != value or (type(item) is int and value != item):
+                return None  # NaN never ties; big ints lose precision as floats
+            out.append(value)
+    return tuple(out)
+
+
+_MEMOS: dict[tuple[SortKey, ...], _KeyMemo] = {}
+
+
+def _memo(used: tuple[SortKey, ...]) -> _KeyMemo:
+    memo = _MEMOS.get(used)
+    if memo is None:
+        if len(_MEMOS) >= 16:
+            _MEMOS.clear()
+        memo = _MEMOS[used] = _KeyMemo(used)
+    return memo
 
 
 def agreement(own: object, received: Sequence[object]) -> int:
@@ -90,6 +218,10 @@ def agreement(own: object, received: Sequence[object]) -> int:
 
     Zero means "end": execute the atomic operation. Anything else is a conflict.
     """
+    if type(own) is tuple and type(received) is tuple:
+        # Items are (queue, plan) tuples: for them ``!=`` is ``not ==``, which count() runs
+        # in C, and a group that agrees shares its queue objects, so each test is short.
+        return len(received) - received.count(own)
     return sum(1 for item in received if item != own)
 
 

@@ -176,16 +176,17 @@ class Simulation:
         if self._kdtree is None:
             self._kdtree = cKDTree(w.position)
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
-        near = sorted({j for hit in self._kdtree.query_ball_point(pts, reach) for j in hit})
         mask = np.zeros(w.n, dtype=bool)
-        mask[near] = True
+        for hit in self._kdtree.query_ball_point(pts, reach):
+            mask[hit] = True
         mask &= ~self._routing | ~w.alive
         if exclude >= 0:
             mask[exclude] = False
-        return tuple(
-            (float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j]))
-            for j in np.flatnonzero(mask).tolist()
-        )
+        near = np.flatnonzero(mask)
+        if near.size == 0:
+            return ()
+        xy = w.position[near].tolist()
+        return tuple((x, y, r) for (x, y), r in zip(xy, w.radius[near].tolist(), strict=True))
 
     def _update_clearance(self) -> None:
         w = self.world

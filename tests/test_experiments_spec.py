@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import subprocess
 import sys
 from pathlib import Path
@@ -10,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from sass_bt.errors import SassError
-from sass_bt.experiments import load_suite
+from sass_bt.experiments import Suite, load_suite
 from sass_bt.experiments.trial import trial_id
 from sass_bt.scenario import build_scenario
 from sass_bt.yamlio import load_yaml
@@ -28,6 +29,12 @@ sweep:
   law: [Low_E, High_E]
 metrics: [conflicts.total, energy.total]
 """
+
+
+@functools.cache
+def paper_file(name: str) -> Suite:
+    """A file of scenarios/experiments, loaded once for every test that reads it."""
+    return load_suite(EXPERIMENTS / f"{name}.yaml")
 
 
 def write(tmp_path: Path, text: str, name: str = "exp.yaml") -> Path:
@@ -49,7 +56,7 @@ def write(tmp_path: Path, text: str, name: str = "exp.yaml") -> Path:
     ],
 )
 def test_paper_experiment_files_load(name: str, experiments: int, trials: int, unique: int) -> None:
-    suite = load_suite(EXPERIMENTS / f"{name}.yaml")
+    suite = paper_file(name)
     assert len(suite.experiments) == experiments
     assert all(len(e.seeds) == 10 for e in suite.experiments)
     ids = [t.trial_id for t in suite.trials()]
@@ -58,12 +65,8 @@ def test_paper_experiment_files_load(name: str, experiments: int, trials: int, u
 
 
 def test_the_same_simulation_has_the_same_id_in_every_file() -> None:
-    static = {
-        (t.label, t.seed): t.trial_id for t in load_suite(EXPERIMENTS / "static.yaml").trials()
-    }
-    order = {
-        (t.label, t.seed): t.trial_id for t in load_suite(EXPERIMENTS / "task-order.yaml").trials()
-    }
+    static = {(t.label, t.seed): t.trial_id for t in paper_file("static").trials()}
+    order = {(t.label, t.seed): t.trial_id for t in paper_file("task-order").trials()}
     assert order[("distance-matrix 123", 3)] == static[("Low_E", 3)]
     assert order[("cata-u 123", 3)] == static[("CATA_U", 3)]
     assert order[("distance-matrix 231", 3)] not in static.values()
@@ -71,7 +74,7 @@ def test_the_same_simulation_has_the_same_id_in_every_file() -> None:
 
 
 def test_dynamic_has_the_nine_rows_of_table_ii() -> None:
-    (exp,) = load_suite(EXPERIMENTS / "dynamic.yaml").experiments
+    (exp,) = paper_file("dynamic").experiments
     rows = {
         (Path(c.axes["scenario"]).stem, c.axes["law"], c.axes["conflict_handling"])
         for c in exp.cells

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from py_trees.ports import PortInformation as Port
 
@@ -24,6 +26,36 @@ from .base import S, SassBehaviour
 
 def _ids(robots: tuple[RobotInfo, ...]) -> tuple[int, ...]:
     return tuple(r.id for r in robots)
+
+
+def _shared_ranking(
+    io: Any, ranked: tuple[RobotInfo, ...], tasks: tuple[TaskInfo, ...] | None
+) -> tuple[tuple[RobotInfo, ...], tuple[int, ...], int]:
+    """The queue and plan digest of ``ranked``, computed once per tick for all robots that
+    ranked the very same data in the same order (a whole group does, once it agrees).
+
+    Robots then also hold the same queue object, so comparing queues (Alg. 3) is cheap. The
+    key is the data's identities; the entry keeps the data alive, so none is reused.
+    """
+
+    def compute() -> tuple[tuple[RobotInfo, ...], tuple[int, ...], int, object]:
+        digest = hash(ranked) if tasks is None else hash((ranked, tasks))
+        return ranked, _ids(ranked), digest, tasks
+
+    key = ("ranking", tuple(map(id, ranked)), id(tasks))
+    shared, queue, digest, _ = io.shared(key, compute)
+    return shared, queue, digest
+
+
+def _shared_plan(io: Any, kind: str, request: Any, planner: str, *parts: object) -> Any:
+    """``io.plan`` for a request made of ``parts``, found by their identities first: hashing
+    a big request (a swarm's data) for every robot costs more than the rest of the step."""
+
+    def compute() -> tuple[Any, tuple[object, ...]]:
+        return io.plan(kind, request, planner), parts
+
+    plan, _ = io.shared(("plan", kind, planner, tuple(map(id, parts))), compute)
+    return plan
 
 
 # ---------------------------------------------------------------------------- selection
@@ -52,8 +84,9 @@ class PlanSelection(SassBehaviour):
         io = self.io
         io.stage = "selection"
         ranked = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
-        self._set_output("queue", _ids(ranked))
-        self._set_output("plan", hash((ranked, self.get_input("tasks"))))
+        ranked, queue, digest = _shared_ranking(io, ranked, self.get_input("tasks"))
+        self._set_output("queue", queue)
+        self._set_output("plan", digest)
         self._set_output("ranked", ranked)
         return S.SUCCESS
 
@@ -80,7 +113,8 @@ class ExecuteSelection(SassBehaviour):
         ranked = self.get_input("ranked")
         tasks: tuple[TaskInfo, ...] = self.get_input("tasks")
         planner = self.get_input("planner")
-        plan = io.plan("selection", SelectionRequest(robots=ranked, tasks=tasks), planner)
+        request = SelectionRequest(robots=ranked, tasks=tasks)
+        plan = _shared_plan(io, "selection", request, planner, ranked, tasks)
         # Robots that cannot staff every task (a partition, losses) staff the most urgent
         # ones they can, and say which they could not.
         while isinstance(plan, Infeasible) and len(tasks) > 1:
@@ -182,8 +216,9 @@ class PlanFormation(SassBehaviour):
         if _task(self.get_input("tasks"), self.get_input("task")) is None:
             return S.FAILURE
         ranked = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
-        self._set_output("queue", _ids(ranked))
-        self._set_output("plan", hash(ranked))
+        ranked, queue, digest = _shared_ranking(io, ranked, None)
+        self._set_output("queue", queue)
+        self._set_output("plan", digest)
         self._set_output("ranked", ranked)
         return S.SUCCESS
 

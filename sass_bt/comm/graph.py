@@ -36,6 +36,8 @@ def unit_disk_graph(positions: ArrayLike, ranges: ArrayLike | float) -> sparse.c
         raise ValueError("positions must be finite")
     if n < 2:
         return sparse.csr_array((n, n), dtype=bool)
+    if _fits_in_range(points, radii):
+        return _complete_graph(n)
 
     # Query slightly beyond the largest range so that the exact test below, not the tree's own
     # rounding, decides the boundary cases.
@@ -50,6 +52,27 @@ def unit_disk_graph(positions: ArrayLike, ranges: ArrayLike | float) -> sparse.c
     cols = np.concatenate([j, i])
     data = np.ones(rows.size, dtype=bool)
     return sparse.csr_array((data, (rows, cols)), shape=(n, n))
+
+
+def _fits_in_range(points: NDArray[np.float64], radii: NDArray[np.float64]) -> bool:
+    """True when every pair is linked: the bounding box's diagonal is within every range.
+
+    Floating-point subtraction, squaring, summing and the square root are monotone, so no
+    computed pair distance exceeds the computed diagonal: the shortcut is exact.
+    """
+    span = points.max(axis=0) - points.min(axis=0)
+    return bool(np.sqrt((span**2).sum()) <= radii.min())
+
+
+def _complete_graph(n: int) -> sparse.csr_array:
+    """The canonical CSR form of the complete graph on ``n`` nodes (no self-loops)."""
+    indptr = np.arange(0, n * (n - 1) + 1, n - 1, dtype=np.intp)
+    indices = np.nonzero(~np.eye(n, dtype=bool))[1].astype(np.intp, copy=False)
+    graph = sparse.csr_array(
+        (np.ones(indices.size, dtype=bool), indices, indptr), shape=(n, n), copy=False
+    )
+    graph.has_canonical_format = True
+    return graph
 
 
 def as_adjacency(adjacency: ArrayLike | sparse.sparray | sparse.spmatrix) -> sparse.csr_array:
@@ -99,6 +122,8 @@ def components(
     if n == 0:
         return np.zeros(0, dtype=np.int32)
     if not symmetric:
+        if graph.nnz == n * (n - 1) and graph.has_canonical_format and _loop_free(graph):
+            return np.zeros(n, dtype=np.int32)  # every off-diagonal link, each once
         _, labels = csgraph.connected_components(graph, directed=False)
         return labels.astype(np.int32, copy=False)
     if graph.nnz == n * (n - 1):  # complete graph: the paper's fully connected runs
@@ -110,6 +135,11 @@ def components(
     )
     _, labels = csgraph.connected_components(weights, directed=True, connection="strong")
     return labels.astype(np.int32, copy=False)
+
+
+def _loop_free(graph: sparse.csr_array) -> bool:
+    rows = np.repeat(np.arange(graph.shape[0]), np.diff(graph.indptr))
+    return not bool((rows == graph.indices).any())
 
 
 def eccentricities(adjacency: ArrayLike | sparse.sparray | sparse.spmatrix) -> NDArray[np.int64]:

@@ -13,6 +13,7 @@ from typing import Any
 import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.transforms import Bbox
 
 from .metrics import METRICS
 from .results import Results, Stat
@@ -137,13 +138,14 @@ def _table_figure(res: Results, exp: dict[str, Any], spec: dict[str, Any]) -> Fi
         status = res.status_counts(exp["name"], c["index"])
         shown = ", ".join(f"{v} {k}" for k, v in sorted(status.items()))
         body.append([c["label"], *(str(s) for s in stats), shown])
-    fig = Figure(figsize=(9.5, 0.45 * (len(body) + 2) + 0.4))
-    ax = fig.add_subplot()
+    fig = Figure(figsize=(9.5, 0.3 * (len(body) + 1) + 0.5))
+    ax = fig.add_axes((0.0, 0.0, 1.0, 0.3 * (len(body) + 1) / (0.3 * (len(body) + 1) + 0.5)))
     ax.axis("off")
-    tab = ax.table(cellText=body, colLabels=header, loc="center", cellLoc="center")
+    tab = ax.table(
+        cellText=body, colLabels=header, cellLoc="center", bbox=Bbox.from_bounds(0.0, 0.0, 1.0, 1.0)
+    )
     tab.auto_set_font_size(False)
     tab.set_fontsize(8)
     tab.auto_set_column_width(list(range(len(header))))
-    tab.scale(1.0, 1.3)
-    ax.set_title(spec["title"] + " (mean ± std over trials)", fontsize=10)
+    fig.suptitle(spec["title"] + " (mean ± std over trials)", fontsize=10, y=0.98)
     return fig

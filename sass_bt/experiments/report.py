@@ -318,10 +318,10 @@ def claim_cata(res: Results) -> Claim:
             f"In {same_trace} of {pairs} paired trials CATA_U and the distance matrix produced "
             "the very same run (equal trace digests). CATA_U's reward b = V·exp(−d/L) falls "
             "strictly with distance, so its argmax is the distance matrix's argmin; the two "
-            "differ only when the collision-cone penalty (w = 0.5) flips a robot's choice, "
-            "and with every robot approaching its task from the same side the cones rarely "
-            "flip the ranking. Both then run through the same negotiation, which is how the "
-            "paper fed CATA_U's utility matrix into SASS."
+            "differ only where the collision-cone penalty (w = 0.5) changes a robot's "
+            "choice. Both run through the same negotiation (the paper fed CATA_U's utility "
+            "matrix into SASS the same way), so where a penalty does change a choice the "
+            "conflicts that follow go either way: there is no systematic winner."
         )
     if claim.verdict != SUPPORTED and verdicts:
         claim.why.append(
@@ -502,6 +502,9 @@ def claim_dynamic(res: Results) -> Claim:
             notes.append(f"{_style(style)}: {unfinished}")
     claim.verdict = overall(verdicts)
     claim.measured = "consumed per robot (mean): " + "; ".join(parts)
+    gaps = _paper_gaps(res)
+    if gaps:
+        notes.append("the gap with against without conflict handling, paper vs ours: " + gaps)
     if notes:
         claim.why.append("; ".join(notes) + ".")
     if claim.verdict != SUPPORTED and verdicts:
@@ -514,6 +517,22 @@ def claim_dynamic(res: Results) -> Claim:
             "energy, which our model does not reproduce."
         )
     return claim
+
+
+def _paper_gaps(res: Results) -> str:
+    paper = {(st, law, c): mean for st, law, c, _, _, mean in PAPER_TABLE_II}
+    out = []
+    for style in ("1+1+1", "1+2", "2+1"):
+        stem = "dynamic-" + style.replace("+", "-")
+        ours = [
+            _mean(res, "dynamic", _find_style(res, stem, "T+Low_E", c), "consumed.mean")
+            for c in (True, False)
+        ]
+        if ours[0] is None or ours[1] is None:
+            continue
+        theirs = paper[(style, "T+Low_E", True)] - paper[(style, "T+Low_E", False)]
+        out.append(f"{style} {theirs:+.1f} vs {ours[0] - ours[1]:+.1f} points")
+    return ", ".join(out)
 
 
 def _robots(res: Results, experiment: str, axes: dict[str, Any]) -> float | None:
@@ -625,6 +644,24 @@ def _table_ii(res: Results) -> list[str]:
         ],
         rows,
     )
+    close: list[str] = []
+    far: list[str] = []
+    for style, law, conflict, _, _, mean in PAPER_TABLE_II:
+        axes = _find_style(res, "dynamic-" + style.replace("+", "-"), law, conflict)
+        our_mean = _mean(res, "dynamic", axes, "consumed.mean")
+        if our_mean is None:
+            continue
+        name = f"{style} {law} {'with' if conflict else 'without'} ({our_mean - mean:+.1f})"
+        (close if abs(our_mean - mean) <= 3.0 else far).append(name)
+    if close or far:
+        lines += [
+            "",
+            "Our mean consumption per robot minus the paper's: within 3 points for "
+            + (", ".join(close) or "no row")
+            + "; further for "
+            + (", ".join(far) or "no row")
+            + ".",
+        ]
     return lines
 
 
@@ -668,6 +705,7 @@ def _experiment_tables(res: Results) -> list[str]:
 def render(res: Results) -> str:
     claims = [evaluate(res) for evaluate in CLAIMS]
     total = sum(len(e["cells"]) * len(e["seeds"]) for e in res.suite["experiments"])
+    distinct = len({r["trial_id"] for r in res.rows})
     statuses: dict[str, int] = {}
     for r in res.rows:
         statuses[r["status"]] = statuses.get(r["status"], 0) + 1
@@ -675,7 +713,14 @@ def render(res: Results) -> str:
         f"# {res.suite['name']}: the paper's claims against our runs",
         "",
         f"Experiment file `{_rel(res.suite['path'])}`; {len(res.rows)} of {total} trials "
-        f"recorded ({', '.join(f'{v} {k}' for k, v in sorted(statuses.items()))}). "
+        f"recorded ({', '.join(f'{v} {k}' for k, v in sorted(statuses.items()))}"
+        + (
+            f"; {distinct} distinct simulations: a trial that two experiments share is run "
+            "once and shown in both"
+            if distinct < len(res.rows)
+            else ""
+        )
+        + "). "
         "Every number is mean ± sample standard deviation over the trials (seeds); cells "
         "of one experiment share their seeds, so seed k gives every cell the same initial "
         "batteries.",
@@ -684,13 +729,17 @@ def render(res: Results) -> str:
     if res.runs:
         lines += ["Runs into this directory:", ""]
         for run in res.runs:
-            commit = run.get("commit") or "unknown"
+            commit = (
+                f"`{run['commit'][:12]}`"
+                if run.get("commit")
+                else "unknown (not run from a git checkout)"
+            )
             dirty = " (with uncommitted changes)" if run.get("dirty") else ""
             took = f", {run['elapsed_s']:.0f} s" if "elapsed_s" in run else ""
             lines.append(
                 f"- {run.get('started', '?')}: `{run.get('command') or 'sass experiment run'}` "
                 f"— {run.get('ran', run.get('trials', '?'))} trials on the {run.get('backend')} "
-                f"backend ({run.get('workers')} workers{took}), commit `{commit[:12]}`{dirty}"
+                f"backend ({run.get('workers')} workers{took}), commit {commit}{dirty}"
             )
         lines.append("")
     lines += ["## The claims", ""]

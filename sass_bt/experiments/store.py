@@ -2,8 +2,8 @@
 
 A run that dies (Ctrl-C, a killed process, a power cut) loses at most the trial being
 written: on opening, a torn last line is cut off. Records are keyed by trial id; when an id
-appears twice (a retried error), the last record wins. A lock file keeps two runs from
-writing the same store at once.
+appears twice (a retried error), the last record wins. A lock on the store file keeps two
+runs from writing it at once.
 """
 
 from __future__ import annotations
@@ -18,7 +18,6 @@ from typing import IO, Any
 from ..errors import SassError
 
 FILE = "trials.jsonl"
-LOCK = ".lock"
 
 
 def read_records(directory: str | Path) -> dict[str, dict[str, Any]]:
@@ -46,24 +45,22 @@ class TrialStore:
     def __init__(self, directory: str | Path) -> None:
         self.directory = Path(directory)
         self.path = self.directory / FILE
-        self._lock: IO[bytes] | None = None
         self._fh: IO[bytes] | None = None
 
     def __enter__(self) -> TrialStore:
         self.directory.mkdir(parents=True, exist_ok=True)
-        lock = (self.directory / LOCK).open("ab")
+        fh = self.path.open("ab")
         try:
-            fcntl.flock(lock.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
-            lock.close()
+            fh.close()
             raise SassError(
                 "another 'sass experiment run' is writing to this directory",
                 file=str(self.directory),
                 fix="wait for it to finish, or use another --out",
             ) from None
-        self._lock = lock
         self._repair()
-        self._fh = self.path.open("ab")
+        self._fh = fh  # append mode: every write goes after the repaired end
         return self
 
     def __exit__(
@@ -76,12 +73,9 @@ class TrialStore:
 
     def close(self) -> None:
         if self._fh is not None:
+            fcntl.flock(self._fh.fileno(), fcntl.LOCK_UN)
             self._fh.close()
             self._fh = None
-        if self._lock is not None:
-            fcntl.flock(self._lock.fileno(), fcntl.LOCK_UN)
-            self._lock.close()
-            self._lock = None
 
     def _repair(self) -> None:
         """Cut a torn last line, so the next record starts on a line of its own."""
