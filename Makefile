@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench setup graphviz clean
+.PHONY: demo test lint bench paper setup graphviz clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -41,3 +41,9 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) runs
+
+# The paper's evaluation: every experiment of SPEC §7, its figures and the report.
+paper: $(STAMP)
+	$(BIN)/sass experiment run scenarios/experiments/paper.yaml --out docs/results
+	$(BIN)/sass experiment plot docs/results
+	$(BIN)/sass experiment report docs/results

@@ -158,6 +158,9 @@ def run_suite(
             interrupted = True
         finally:
             bar.close()
+            # The store is the truth: a Ctrl-C between a write and the bookkeeping after it
+            # must not leave a stored trial out of the table.
+            records = store.records()
             table.write(
                 out,
                 table.columns(suite.axes(), suite.metrics()),
