@@ -13,6 +13,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
 MISSIONS = [
@@ -22,8 +23,8 @@ MISSIONS = [
 ]
 
 
-def _mission(path: str) -> dict:
-    """Child process: run one scenario, time it, count tree ticks."""
+def _mission(path: str, max_ticks: int | None = None) -> dict:
+    """Child process: run one scenario (or its first ``max_ticks``), time it, count ticks."""
     import py_trees
 
     from sass_bt.scenario import load_scenario
@@ -43,9 +44,14 @@ def _mission(path: str) -> dict:
     build = time.perf_counter() - t0
     py_trees.behaviour.Behaviour.tick_once = counted  # type: ignore[method-assign]
     t1 = time.perf_counter()
-    result = sim.run()
+    if max_ticks is not None:
+        while sim.world.tick < max_ticks and not sim.world.mission_done():
+            sim.step()
+        status = "completed" if sim.world.mission_done() else f"first {max_ticks}"
+        s: dict = {"status": status, "ticks": sim.world.tick}
+    else:
+        s = sim.run().summary
     run = time.perf_counter() - t1
-    s = result.summary
     return {
         "robots": sim.world.n,
         "status": s["status"],
@@ -77,7 +83,7 @@ def bare_tree_comparison(repeats: int = 20000) -> dict:
     doc = load_tree_file(ROOT / "trees" / "sass.yaml")
     statuses = {"at_goal": Failure, "perform_task": Running}
 
-    def bare(spec, trees):  # type: ignore[no-untyped-def]
+    def bare(spec: Any, trees: Any) -> Any:
         if spec.type == "SubTree":
             return bare(
                 trees[spec.tree].root if hasattr(trees[spec.tree], "root") else trees[spec.tree],
@@ -153,16 +159,26 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--quick", action="store_true", help="skip R1000+T50")
     ap.add_argument("--child", help=argparse.SUPPRESS)
+    ap.add_argument("--max-ticks", type=int, help=argparse.SUPPRESS)
+    ap.add_argument(
+        "--r1000-ticks",
+        type=int,
+        default=None,
+        help="run only the first N ticks of R1000+T50 (default: the whole mission)",
+    )
     args = ap.parse_args()
     if args.child:
-        print(json.dumps(_mission(args.child)))
+        print(json.dumps(_mission(args.child, args.max_ticks)))
         return 0
     rows = []
     for name, path in MISSIONS:
         if args.quick and name == "R1000+T50":
             continue
+        cmd = [sys.executable, __file__, "--child", path]
+        if name == "R1000+T50" and args.r1000_ticks:
+            cmd += ["--max-ticks", str(args.r1000_ticks)]
         out = subprocess.run(
-            [sys.executable, __file__, "--child", path],
+            cmd,
             capture_output=True,
             text=True,
             cwd=ROOT,
@@ -178,7 +194,7 @@ def main() -> int:
     )
     for name, r in rows:
         print(
-            f"{name:<11} {r['robots']:>6}  {r['status']:<9} {r['ticks']:>6}  "
+            f"{name:<11} {r['robots']:>6}  {r['status']:<10} {r['ticks']:>5}  "
             f"{r['build_s']:>7.2f} {r['run_s']:>6.1f}  {r['fleet_ticks_per_s']:>13.1f}"
             f"  {r['robot_ticks_per_s']:>13.0f}  {r['us_per_tree_tick']:>12.0f}"
             f"  {r['peak_mb']:>7.0f}"
