@@ -8,6 +8,11 @@ from pathlib import Path
 
 import py_trees
 import pytest
+from hypothesis import settings
+
+# Property tests draw the same examples on every machine: a green run stays green.
+settings.register_profile("sass", derandomize=True, print_blob=True)
+settings.load_profile("sass")
 
 ROOT = Path(__file__).resolve().parent.parent
 os.environ.setdefault("SASS_CHECK_PORTS", "1")

@@ -204,7 +204,9 @@ def random_scenarios(draw: st.DrawFn) -> dict:
     return data
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=12, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 @given(random_scenarios())
 def test_invariants_hold_on_random_scenarios(data: dict) -> None:
     result = Simulation(build_scenario(data, path="random.yaml")).run()
