@@ -48,17 +48,16 @@ class Medium:
         self._posts: dict[str, dict[int, tuple[Any, float | None]]] = defaultdict(dict)
         self._inbox: dict[tuple[int, str], Delivery] = {}
 
-    def post(
-        self, k: int, topic: str, datum: Any, *, reach: float | None = None, hops: int | None = None
-    ) -> None:
+    def post(self, k: int, topic: str, datum: Any, *, reach: float | None = None) -> None:
         """Robot ``k`` offers ``datum`` on ``topic``; ``reach`` caps the link length."""
-        self._posts[topic][k] = (datum, reach if hops is None else -float(hops))
+        self._posts[topic][k] = (datum, reach)
 
     def take(self, k: int, topic: str) -> Delivery | None:
         return self._inbox.pop((k, topic), None)
 
-    def pending(self) -> bool:
-        return bool(self._posts)
+    def posters(self, topic: str) -> list[int]:
+        """The robots that posted on ``topic`` in this deliberation round."""
+        return list(self._posts.get(topic, ()))
 
     def exchange(self) -> set[int]:
         """Run every posted exchange; return the robots that received something."""
@@ -69,9 +68,7 @@ class Medium:
             idx = np.array(sorted(k for k in posts if w.alive[k]), dtype=np.int64)
             if len(idx) == 0:
                 continue
-            tag = next(iter(posts.values()))[1]
-            hops = int(-tag) if tag is not None and tag < 0 else None
-            reach = tag if tag is not None and tag > 0 else None
+            reach = next(iter(posts.values()))[1]
             ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
             adj = unit_disk_graph(w.position[idx], ranges)
             if reach is None:
@@ -82,7 +79,7 @@ class Medium:
                 adj,
                 loss=self.settings.loss,
                 rng=self.rng,
-                max_rounds=hops or self.settings.max_rounds,
+                max_rounds=self.settings.max_rounds,
                 patience=self.settings.patience,
             )
             w.charge_comm(idx, res.rounds)
@@ -92,7 +89,7 @@ class Medium:
             st.messages += int(res.messages)
             st.lost += int(res.lost)
             st.retried += int(res.retried)
-            st.incomplete += int(np.count_nonzero(~res.complete)) if hops is None else 0
+            st.incomplete += int(np.count_nonzero(~res.complete))
             keys = idx.tolist()
             pairs = [(k + 1, posts[k][0] if k in posts else None) for k in keys]
             knowledge = res.knowledge & ~relays[None, :]

@@ -83,7 +83,8 @@ class RobotInterface:
 
     def static_neighbours(self, reach: float) -> tuple[tuple[float, float, float], ...]:
         """Discs within ``reach`` that are not routing this tick (seen by the robot's sensors)."""
-        return self._sim.static_neighbours(self.index, reach)
+        here = self._sim.world.position[self.index]
+        return self._sim.static_near(((float(here[0]), float(here[1])),), reach, self.index)
 
     def wrecks(self) -> tuple[tuple[float, float], ...]:
         """Where the robots this robot knows to be dead stand (their last heartbeats)."""
@@ -107,10 +108,8 @@ class RobotInterface:
 
     # -------------------------------------------------------------- radio
 
-    def post(
-        self, topic: str, datum: Any, *, reach: float | None = None, hops: int | None = None
-    ) -> None:
-        self._sim.medium.post(self.index, topic, datum, reach=reach, hops=hops)
+    def post(self, topic: str, datum: Any, *, reach: float | None = None) -> None:
+        self._sim.medium.post(self.index, topic, datum, reach=reach)
 
     def take(self, topic: str) -> Delivery | None:
         return self._sim.medium.take(self.index, topic)

@@ -30,21 +30,6 @@ from .trees import build_tree, load_tree_file
 from .world import TaskStatus, World
 
 _SIM_IDS = itertools.count(1)
-STAGES = (
-    "idle",
-    "selection",
-    "formation",
-    "routing",
-    "task",
-    "safety",
-    "basic",
-    "capability",
-    "hold",
-    "dead",
-    "communicate",
-    "selection-queue",
-    "formation-queue",
-)
 
 
 @dataclasses.dataclass
@@ -159,16 +144,6 @@ class Simulation:
     def clearance(self, k: int) -> tuple[float, np.ndarray]:
         return float(self._gap[k]), self._away[k]
 
-    def static_neighbours(self, k: int, reach: float) -> tuple[tuple[float, float, float], ...]:
-        w = self.world
-        d = np.hypot(*(w.position - w.position[k]).T)
-        mask = (d <= reach) & (~self._routing | ~w.alive)
-        mask[k] = False
-        return tuple(
-            (float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j]))
-            for j in np.flatnonzero(mask).tolist()
-        )
-
     def static_near(
         self, points: tuple[tuple[float, float], ...], reach: float, exclude: int = -1
     ) -> tuple[tuple[float, float, float], ...]:
@@ -229,9 +204,7 @@ class Simulation:
                 io.wants_round = False
                 io.asleep = False
                 _entry(self.trees[k], rnd).tick_once()
-            posted_route = self.medium._posts.get("route")
-            if posted_route:
-                self._routing[list(posted_route)] = True
+            self._routing[self.medium.posters("route")] = True
             delivered = self.medium.exchange()
             again = {k for k in pending if self.robots[k].wants_round}
             pending = sorted(k for k in delivered | again if w.alive[k])
@@ -394,10 +367,6 @@ def run_scenario(
     scenario: Scenario, *, tree: str | Path | None = None, progress: bool = False
 ) -> RunResult:
     return Simulation(scenario, tree=tree).run(progress=progress)
-
-
-def task_status(world: World) -> dict[int, str]:
-    return {tid: t.status.value for tid, t in world.tasks.items()}
 
 
 __all__ = ["RunResult", "Simulation", "TaskStatus", "run_scenario"]
