@@ -27,8 +27,8 @@ def _mission(path: str, max_ticks: int | None = None) -> dict:
     """Child process: run one scenario (or its first ``max_ticks``), time it, count ticks."""
     import py_trees
 
-    from sass_bt.scenario import load_scenario
-    from sass_bt.simulation import Simulation
+    from sass_bt.scenario.schema import load_scenario
+    from sass_bt.sim.simulation import Simulation
 
     counter = {"tree_ticks": 0, "tree_seconds": 0.0}
     original = py_trees.behaviour.Behaviour.tick_once
@@ -76,8 +76,8 @@ def bare_tree_comparison(repeats: int = 20000) -> dict:
     import py_trees
     from py_trees.behaviours import Failure, Running, Success
 
-    from sass_bt.scenario import load_scenario
-    from sass_bt.simulation import Simulation
+    from sass_bt.scenario.schema import load_scenario
+    from sass_bt.sim.simulation import Simulation
     from sass_bt.trees import load_tree_file
 
     doc = load_tree_file(ROOT / "trees" / "sass.yaml")

@@ -13,7 +13,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from sass_bt.planning import FormationRequest, Infeasible, Parameter
+from sass_bt.planning.api import FormationRequest, Infeasible, Parameter
 
 
 def _coerce(owner: str, parameter: Parameter, value: Any) -> Any:

@@ -40,7 +40,7 @@ from typing import ClassVar
 import numpy as np
 
 from planners._base import PlannerBase, distance_matrix, formation_arrays
-from sass_bt.planning import FormationPlan, FormationRequest, Infeasible, Parameter
+from sass_bt.planning.api import FormationPlan, FormationRequest, Infeasible, Parameter
 
 STATIC = 1e-9
 """A robot closer than this to its goal stands still."""

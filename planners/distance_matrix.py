@@ -13,7 +13,7 @@ from typing import ClassVar
 import numpy as np
 
 from planners._base import PlannerBase, distance_matrix, formation_arrays
-from sass_bt.planning import FormationPlan, FormationRequest, Infeasible, Parameter
+from sass_bt.planning.api import FormationPlan, FormationRequest, Infeasible, Parameter
 
 
 def queue_walk(cost: np.ndarray) -> FormationPlan:

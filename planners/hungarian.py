@@ -17,7 +17,7 @@ from scipy.optimize import linear_sum_assignment
 
 from planners._base import PlannerBase, distance_matrix, formation_arrays
 from planners.linear_partition import OBJECTIVES, LinearPartition
-from sass_bt.planning import (
+from sass_bt.planning.api import (
     FormationPlan,
     FormationRequest,
     Infeasible,

@@ -32,7 +32,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from planners._base import PlannerBase
-from sass_bt.planning import Infeasible, Parameter, SelectionPlan, SelectionRequest, TaskInfo
+from sass_bt.planning.api import Infeasible, Parameter, SelectionPlan, SelectionRequest, TaskInfo
 
 OBJECTIVES = ("max", "range")
 

@@ -32,7 +32,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from sass_bt import geometry
-from sass_bt.planning import Infeasible, Parameter, RoutingPlan, RoutingRequest
+from sass_bt.planning.api import Infeasible, Parameter, RoutingPlan, RoutingRequest
 
 _AT_GOAL = 1e-9
 """An agent nearer than this to its goal is there: it stands still and is not a wait."""

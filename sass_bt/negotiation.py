@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .planning import RobotInfo
+from .planning.api import RobotInfo
 
 SortKey = Callable[[RobotInfo], Any]
 

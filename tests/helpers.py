@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from sass_bt import geometry
-from sass_bt.simulation import RunResult
+from sass_bt.sim.simulation import RunResult
 
 
 def assert_no_overlap(result: RunResult, tol: float = 1e-6) -> None:

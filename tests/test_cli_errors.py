@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sass_bt.cli import main
+from sass_bt.cli.app import main
 
 ROOT = Path(__file__).resolve().parent.parent
 

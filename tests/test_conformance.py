@@ -16,8 +16,9 @@ from planners.cata_u import CataUFormation
 from planners.hungarian import HungarianSelection
 from planners.linear_partition import LinearPartition
 from planners.priority_routing import PriorityRouting
-from sass_bt import registry, testing
-from sass_bt.planning import (
+from sass_bt import testing
+from sass_bt.planning import registry
+from sass_bt.planning.api import (
     FormationPlan,
     FormationRequest,
     Infeasible,

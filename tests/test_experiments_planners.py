@@ -12,7 +12,7 @@ from typing import ClassVar
 import numpy as np
 
 from planners._base import PlannerBase
-from sass_bt.planning import FormationPlan, FormationRequest, Parameter
+from sass_bt.planning.api import FormationPlan, FormationRequest, Parameter
 
 
 class ExplodingFormation(PlannerBase):

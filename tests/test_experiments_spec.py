@@ -13,7 +13,7 @@ import pytest
 from sass_bt.errors import SassError
 from sass_bt.experiments import Suite, load_suite
 from sass_bt.experiments.trial import trial_id
-from sass_bt.scenario import build_scenario
+from sass_bt.scenario.schema import build_scenario
 from sass_bt.yamlio import load_yaml
 
 ROOT = Path(__file__).resolve().parent.parent

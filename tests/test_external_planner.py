@@ -27,9 +27,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sass_bt import registry, testing
-from sass_bt.scenario import build_scenario
-from sass_bt.simulation import Simulation
+from sass_bt import testing
+from sass_bt.planning import registry
+from sass_bt.scenario.schema import build_scenario
+from sass_bt.sim.simulation import Simulation
 
 ROOT = Path(__file__).resolve().parent.parent
 DIST = "sass-reverse-queue"
@@ -46,7 +47,7 @@ PLANNER = textwrap.dedent(
 
     import numpy as np
 
-    from sass_bt.planning import FormationPlan, FormationRequest, Infeasible, Parameter
+    from sass_bt.planning.api import FormationPlan, FormationRequest, Infeasible, Parameter
 
 
     class ReverseQueueFormation:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from sass_bt.negotiation import agreement, law_keys, sort_queue
-from sass_bt.planning import RobotInfo
+from sass_bt.planning.api import RobotInfo
 
 
 def robots() -> list[RobotInfo]:

@@ -21,7 +21,7 @@ from planners.hungarian import (
     polygon_slots,
 )
 from planners.linear_partition import LinearPartition
-from sass_bt.planning import (
+from sass_bt.planning.api import (
     KINDS,
     FormationPlan,
     FormationPlanner,

@@ -16,9 +16,10 @@ import yaml
 
 from planners.cata_u import CataUFormation
 from planners.greedy import GreedyNearestFormation
-from sass_bt import cli, registry
+from sass_bt.cli import app as cli
 from sass_bt.errors import PlannerError
-from sass_bt.planning import KINDS
+from sass_bt.planning import registry
+from sass_bt.planning.api import KINDS
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -102,7 +103,7 @@ def test_specs_say_where_a_planner_comes_from() -> None:
 def test_listing_imports_no_planner_module() -> None:
     code = (
         "import sys\n"
-        "from sass_bt import registry\n"
+        "from sass_bt.planning import registry\n"
         "ids = [spec.id for spec in registry.specs()]\n"
         "assert 'cata-u' in ids, ids\n"
         "print(sorted(m for m in sys.modules if m == 'planners' or m.startswith('planners.')))\n"

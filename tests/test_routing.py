@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from planners.priority_routing import PriorityRouting
 from sass_bt import geometry
-from sass_bt.planning import Infeasible, RouteAgent, RoutingPlan, RoutingRequest
+from sass_bt.planning.api import Infeasible, RouteAgent, RoutingPlan, RoutingRequest
 
 RNG = np.random.default_rng(0)
 STOP_AND_GO = PriorityRouting(allow_detours=False, make_way=False)

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import yaml
 
-from sass_bt.scenario import build_scenario, load_scenario
-from sass_bt.simulation import Simulation
+from sass_bt.scenario.schema import build_scenario, load_scenario
+from sass_bt.sim.simulation import Simulation
 from tests.helpers import assert_books_balance, assert_formations_valid, assert_no_overlap
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -10,7 +10,7 @@ from pathlib import Path
 import py_trees
 import pytest
 
-from sass_bt.cli import main
+from sass_bt.cli.app import main
 from sass_bt.errors import TreeError
 from sass_bt.trees import build_tree, check_tree_file, expand, load_tree_file, tree_path
 

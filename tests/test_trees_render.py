@@ -15,10 +15,10 @@ from pathlib import Path
 
 import pytest
 
-from sass_bt.cli import main
+from sass_bt.cli.app import main
 from sass_bt.errors import SassError
-from sass_bt.scenario import load_scenario
-from sass_bt.simulation import Simulation
+from sass_bt.scenario.schema import load_scenario
+from sass_bt.sim.simulation import Simulation
 from sass_bt.trees import build_tree, expand, load_tree_file, recorder, render
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from sass_bt import geometry
-from sass_bt.scenario import load_scenario
-from sass_bt.simulation import Simulation
+from sass_bt.scenario.schema import load_scenario
+from sass_bt.sim.simulation import Simulation
 from sass_bt.trees import expand, load_tree_file
 from sass_bt.trees.model import NodeSpec
 

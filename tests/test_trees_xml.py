@@ -11,7 +11,7 @@ import pytest
 from py_trees.parsers.behaviour_tree_xml import parse_behaviour_tree_xml
 from py_trees.ports import PortsMixin
 
-from sass_bt.cli import main
+from sass_bt.cli.app import main
 from sass_bt.trees import build_tree, catalogue, load_tree_file, xml
 from sass_bt.trees.model import NodeSpec, TreeDocument
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import py_trees
 
-from ..needs import NeedsPriority
 from . import local, negotiate, operations, perception, reflexes
+from .needs import NeedsPriority
 
 CONTROL_NODES: dict[str, type] = {
     "Sequence": py_trees.composites.Sequence,

@@ -6,8 +6,8 @@ from typing import Any
 
 import py_trees
 
-from ..ports import FastPortsMixin
-from ..robot import RobotInterface
+from ..sim.robot import RobotInterface
+from .ports import FastPortsMixin
 
 
 class SassBehaviour(FastPortsMixin, py_trees.behaviour.Behaviour):

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from py_trees.ports import PortInformation as Port
 
-from ..planning import Infeasible, RouteAgent, RoutingPlan, RoutingRequest
+from ..planning.api import Infeasible, RouteAgent, RoutingPlan, RoutingRequest
 from .base import S, SassBehaviour
 
 

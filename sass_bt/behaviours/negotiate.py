@@ -10,9 +10,9 @@ from typing import Any
 
 from py_trees.ports import PortInformation as Port
 
-from ..medium import Delivery
 from ..negotiation import agreement
 from .base import S, SassBehaviour
+from .protocol import Delivery
 
 
 def _topic(base: str, epoch: int, group: int, level: int | None = None) -> str:

@@ -9,7 +9,7 @@ from py_trees.ports import PortInformation as Port
 
 from .. import geometry
 from ..negotiation import sort_queue
-from ..planning import (
+from ..planning.api import (
     FormationPlan,
     FormationRequest,
     Infeasible,

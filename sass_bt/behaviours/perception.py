@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from py_trees.ports import PortInformation as Port
 
-from ..planning import RobotInfo, TaskInfo
+from ..planning.api import RobotInfo, TaskInfo
 from .base import S, SassBehaviour
 
 

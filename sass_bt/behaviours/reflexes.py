@@ -9,9 +9,9 @@ import py_trees
 from py_trees import common
 from py_trees.ports import PortInformation as Port
 
-from ..planning import RouteAgent, RoutingPlan, RoutingRequest
-from ..ports import FastPortsMixin
+from ..planning.api import RouteAgent, RoutingPlan, RoutingRequest
 from .base import S, SassBehaviour
+from .ports import FastPortsMixin
 
 
 class MoveApart(SassBehaviour):

@@ -78,8 +78,8 @@ def _text(value: Any) -> str:
 
 def _planner(kind: str) -> Callable[[Any], str]:
     def check(value: Any) -> str:
-        from .. import registry
         from ..errors import SassError
+        from ..planning import registry
 
         name = _text(value)
         try:

@@ -133,7 +133,7 @@ def _context() -> multiprocessing.context.BaseContext:
     simulator once (fast, and safe with threads in this process), or spawned."""
     if "forkserver" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload(["sass_bt.simulation", "sass_bt.experiments.trial"])
+        context.set_forkserver_preload(["sass_bt.sim.simulation", "sass_bt.experiments.trial"])
         return context
     return multiprocessing.get_context("spawn")
 

@@ -1,4 +1,4 @@
-"""The metrics a trial can keep: named scalars read from a run summary (``sass_bt.summary``).
+"""The metrics a trial can keep: named scalars read from a run summary (``sass_bt.sim.summary``).
 
 Most are fields of the summary, named by their dotted path. A few are derived, for the
 paper's figures: the energy without the negotiation (communication) cost, the share of

@@ -788,7 +788,7 @@ def render(res: Results) -> str:
 
 
 def _rel(path: str) -> str:
-    from ..scenario import PROJECT_ROOT
+    from ..scenario.schema import PROJECT_ROOT
 
     try:
         return str(Path(path).resolve().relative_to(PROJECT_ROOT))

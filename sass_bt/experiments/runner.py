@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..scenario import PROJECT_ROOT
+from ..scenario.schema import PROJECT_ROOT
 from . import table
 from .backends import Backend
 from .spec import Suite

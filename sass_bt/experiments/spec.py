@@ -32,9 +32,9 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-from .. import registry
 from ..errors import SassError, did_you_mean
-from ..scenario import PROJECT_ROOT, build_scenario, resolve_path
+from ..planning import registry
+from ..scenario.schema import PROJECT_ROOT, build_scenario, resolve_path
 from ..trees import load_tree_file
 from ..yamlio import Located, line_of, load_yaml
 from . import axes as axes_mod

@@ -19,10 +19,10 @@ import traceback
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..scenario import PROJECT_ROOT
+from ..scenario.schema import PROJECT_ROOT
 
 if TYPE_CHECKING:
-    from ..scenario import Scenario
+    from ..scenario.schema import Scenario
 
 ERROR = "error"
 
@@ -61,7 +61,7 @@ def _plain(value: Any) -> Any:
 
 def scenario_key(scenario: Scenario) -> dict[str, Any]:
     """What a run depends on: the built scenario, its seed included, without its name."""
-    from ..scenario import resolve_path
+    from ..scenario.schema import resolve_path
 
     key = _plain(scenario)
     for cosmetic in ("name", "path"):
@@ -108,8 +108,8 @@ def error_record(trial: Trial, error: str, detail: str = "") -> dict[str, Any]:
 
 def run_trial(trial: Trial) -> dict[str, Any]:
     """Run one trial; return its record (metrics, or the error it raised)."""
-    from ..scenario import build_scenario
-    from ..simulation import Simulation
+    from ..scenario.schema import build_scenario
+    from ..sim.simulation import Simulation
     from .metrics import METRICS, measure
 
     start = time.perf_counter()

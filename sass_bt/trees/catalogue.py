@@ -136,8 +136,8 @@ def describe(name: str, cls: Any) -> NodeTypeDoc:
 
 
 def planner_ids(kind: str) -> list[str]:
-    from .. import registry
     from ..errors import SassError
+    from ..planning import registry
 
     try:
         return sorted(registry.available(kind))

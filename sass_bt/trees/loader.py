@@ -15,8 +15,8 @@ from typing import Any
 import yaml
 from py_trees.ports import PortInformation
 
+from ..behaviours.needs import LEVELS
 from ..errors import SassError, TreeError, did_you_mean
-from ..needs import LEVELS
 from ..yamlio import Located, line_of, load_yaml
 from .build import build_tree, expand, tree_path
 from .model import (
@@ -646,7 +646,7 @@ class _Context:
 
     def _planners(self, kind: str) -> set[str]:
         if kind not in self.planners:
-            from .. import registry
+            from ..planning import registry
 
             try:
                 self.planners[kind] = set(registry.available(kind))

@@ -85,7 +85,7 @@ def roots(doc: TreeDocument) -> list[Instance]:
 
 
 def _rows(doc: TreeDocument) -> Iterator[tuple[str, list[_Row]]]:
-    from ..needs import LEVELS
+    from ..behaviours.needs import LEVELS
 
     kinds = _kinds()
 

@@ -11,9 +11,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .medium import Delivery
-from .negotiation import SortKey, law_keys
-from .planning import Point, RobotInfo, TaskInfo
+from ..behaviours.protocol import Delivery
+from ..negotiation import SortKey, law_keys
+from ..planning.api import Point, RobotInfo, TaskInfo
 
 if TYPE_CHECKING:
     from .simulation import Simulation

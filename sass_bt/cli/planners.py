@@ -19,9 +19,9 @@ from typing import Any
 
 import numpy as np
 
-from . import registry
-from .errors import PlannerError, SassError
-from .planning import KINDS
+from ..errors import PlannerError, SassError
+from ..planning import registry
+from ..planning.api import KINDS
 
 # --------------------------------------------------------------------------- planners list
 
@@ -151,8 +151,8 @@ def compare(
     ``seeds`` defaults to ``n_seeds`` consecutive seeds from the scenario's own. Every
     planner is built once before the first run, so a misspelt name fails at once.
     """
-    from .scenario import load_scenario
-    from .simulation import Simulation
+    from ..scenario.schema import load_scenario
+    from ..sim.simulation import Simulation
 
     if not swaps:
         raise SassError("nothing to compare", fix="swap a planner, e.g. --planner formation=cata-u")
@@ -293,7 +293,7 @@ def comparison_json(result: Comparison) -> dict[str, Any]:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from .cli import _planner_overrides
+    from .app import _planner_overrides
 
     def note(text: str) -> None:
         print(f"sass compare: {text}", file=sys.stderr, flush=True)

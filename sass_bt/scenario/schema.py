@@ -8,11 +8,11 @@ from typing import Any
 
 import numpy as np
 
-from .errors import ScenarioError, did_you_mean
-from .negotiation import LAWS
-from .yamlio import Located, line_of, load_yaml
+from ..errors import ScenarioError, did_you_mean
+from ..negotiation import LAWS
+from ..yamlio import Located, line_of, load_yaml
 
-PROJECT_ROOT = Path(__file__).resolve().parent.parent
+PROJECT_ROOT = Path(__file__).resolve().parent.parent.parent
 
 
 @dataclasses.dataclass(frozen=True)
@@ -380,8 +380,8 @@ def _check_planners(
     r: _Reader, names: dict[str, str], params: dict[str, dict[str, Any]], *, swapped: set[str]
 ) -> None:
     """Build every planner once now, so a bad name or parameter is a load-time error."""
-    from . import registry
-    from .errors import PlannerError
+    from ..errors import PlannerError
+    from ..planning import registry
 
     for kind, name in names.items():
         try:
@@ -459,7 +459,7 @@ def _positions(
             "robots need 'positions' or 'layout'",
             "add 'positions: [[x, y], ...]' or 'layout: {random: {}}'",
         )
-    from .geometry import overlaps
+    from ..geometry import overlaps
 
     bad = overlaps(pts, np.full(len(pts), radius))
     if len(bad):

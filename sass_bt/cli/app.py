@@ -10,10 +10,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from .errors import SassError
+from ..errors import SassError
 
 # Each of these modules adds its sub-commands with ``register(subparsers)``.
-_SUBCOMMANDS = ("sass_bt.trees.cli", "sass_bt.planners_cli", "sass_bt.experiments.cli")
+_SUBCOMMANDS = ("sass_bt.cli.trees", "sass_bt.cli.planners", "sass_bt.cli.experiments")
 
 
 def _planner_overrides(values: Sequence[str] | None) -> dict[str, str]:
@@ -90,9 +90,9 @@ def format_summary(s: dict[str, Any]) -> str:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from .plot import plot_trajectories
-    from .scenario import load_scenario
-    from .simulation import Simulation
+    from ..scenario.schema import load_scenario
+    from ..sim.plot import plot_trajectories
+    from ..sim.simulation import Simulation
 
     scenario = load_scenario(
         args.scenario, law=args.law, seed=args.seed, planners=_planner_overrides(args.planner)

@@ -18,15 +18,15 @@ import numpy as np
 import py_trees
 from scipy.spatial import cKDTree
 
-from . import registry
-from .medium import Medium
+from ..comm.radio import Medium
+from ..negotiation import task_ranks
+from ..planning import registry
+from ..planning.api import TaskInfo
+from ..scenario.schema import Scenario, resolve_path
+from ..trees import build_tree, load_tree_file
 from .metrics import Metrics
-from .negotiation import task_ranks
-from .planning import TaskInfo
 from .robot import RobotInterface
-from .scenario import Scenario, resolve_path
 from .trace import Trace
-from .trees import build_tree, load_tree_file
 from .world import TaskStatus, World
 
 _SIM_IDS = itertools.count(1)
@@ -86,7 +86,7 @@ class Simulation:
         self.trace = Trace(n)
         self.recorder = None
         if record_tree:
-            from .trees.recorder import StatusRecorder
+            from ..trees.recorder import StatusRecorder
 
             self.recorder = StatusRecorder(self.trees)
         self._refresh_tasks()
@@ -241,7 +241,7 @@ class Simulation:
 
     def _notice_rejoins(self) -> None:
         """Partitions that meet again reconcile: a merge of communication components."""
-        from .comm.graph import components, unit_disk_graph
+        from ..comm.graph import components, unit_disk_graph
 
         w = self.world
         alive = np.flatnonzero(w.alive)

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import SassError, TreeError
-from . import catalogue, loader, model, recorder, render, writer, xml
+from ..trees import catalogue, loader, model, recorder, render, writer, xml
 
 _SUFFIX_FORMATS = {
     ".txt": "ascii",

@@ -15,9 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from .comm.dcm import dcm
-from .comm.graph import components, unit_disk_graph
-from .world import World
+from ..behaviours.protocol import Delivery
+from ..sim.world import World
+from .dcm import dcm
+from .graph import components, unit_disk_graph
 
 
 @dataclasses.dataclass
@@ -28,15 +29,6 @@ class CommStats:
     lost: int = 0
     retried: int = 0
     incomplete: int = 0
-
-
-@dataclasses.dataclass(frozen=True)
-class Delivery:
-    """What one robot holds after an exchange: ``(robot_id, datum)`` pairs, itself first."""
-
-    items: tuple[tuple[int, Any], ...]
-    complete: bool
-    participants: int
 
 
 class Medium:

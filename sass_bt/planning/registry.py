@@ -19,8 +19,8 @@ import importlib
 from importlib import metadata
 from typing import Any
 
-from .errors import PlannerError, did_you_mean
-from .planning import KINDS, Parameter
+from ..errors import PlannerError, did_you_mean
+from .api import KINDS, Parameter
 
 GROUP = "sass_bt.planners.{kind}"
 

@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .backends import BACKENDS, DEFAULT_WORKERS
+from ..experiments.backends import BACKENDS, DEFAULT_WORKERS
 
 
 def _command(args: argparse.Namespace) -> str:
@@ -21,7 +21,7 @@ def _interrupt(signum: int, frame: Any) -> None:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    from .spec import load_suite
+    from ..experiments.spec import load_suite
 
     suite = load_suite(args.file)
     if args.trials is not None:
@@ -41,9 +41,9 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from .backends import make_backend
-    from .runner import run_suite
-    from .spec import load_suite
+    from ..experiments.backends import make_backend
+    from ..experiments.runner import run_suite
+    from ..experiments.spec import load_suite
 
     suite = load_suite(args.file)
     if args.trials is not None:
@@ -84,7 +84,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
-    from .plot import plot_directory
+    from ..experiments.plot import plot_directory
 
     written = plot_directory(args.dir, formats=tuple(args.format.split(",")))
     for path in written:
@@ -93,7 +93,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from .report import write_report
+    from ..experiments.report import write_report
 
     path = write_report(args.dir, output=args.output)
     print(f"wrote {path}")

@@ -1,7 +1,7 @@
 """The world: robot state as arrays, tasks and their release rules, execution and energy.
 
 The world owns the physics and the books; robots only read it through their
-:class:`~sass_bt.robot.RobotInterface` and act on it through commands.
+:class:`~sass_bt.sim.robot.RobotInterface` and act on it through commands.
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import enum
 
 import numpy as np
 
-from . import geometry
-from .scenario import Scenario, TaskSpec
+from .. import geometry
+from ..scenario.schema import Scenario, TaskSpec
 
 
 class TaskStatus(enum.Enum):

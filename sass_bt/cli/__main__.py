@@ -1,0 +1,7 @@
+"""``python -m sass_bt.cli``."""
+
+import sys
+
+from .app import main
+
+sys.exit(main())

@@ -1,0 +1,1 @@
+"""The simulator: the world, the robot-protocol implementation, the loop, metrics and trace."""
