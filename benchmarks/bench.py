@@ -23,26 +23,45 @@ MISSIONS = [
 ]
 
 
+def _count_tree_ticks(counter: dict[str, float]) -> Any:
+    """Time every tree tick the simulator starts (stock and lean nodes); returns an undo."""
+    import py_trees
+
+    from sass_bt.behaviours import lean
+
+    classes = [py_trees.behaviour.Behaviour, lean._Lean]
+    originals = [cls.tick_once for cls in classes]
+
+    def wrap(original: Any) -> Any:
+        def counted(self: Any) -> None:
+            t = time.perf_counter()
+            original(self)
+            counter["s"] += time.perf_counter() - t
+            counter["n"] += 1
+
+        return counted
+
+    for cls, original in zip(classes, originals, strict=True):
+        cls.tick_once = wrap(original)  # type: ignore[method-assign]
+
+    def restore() -> None:
+        for cls, original in zip(classes, originals, strict=True):
+            cls.tick_once = original  # type: ignore[method-assign]
+
+    return restore
+
+
 def _mission(path: str, max_ticks: int | None = None) -> dict:
     """Child process: run one scenario (or its first ``max_ticks``), time it, count ticks."""
-    import py_trees
 
     from sass_bt.scenario.schema import load_scenario
     from sass_bt.sim.simulation import Simulation
 
-    counter = {"tree_ticks": 0, "tree_seconds": 0.0}
-    original = py_trees.behaviour.Behaviour.tick_once
-
-    def counted(self: py_trees.behaviour.Behaviour) -> None:
-        t0 = time.perf_counter()
-        original(self)
-        counter["tree_seconds"] += time.perf_counter() - t0
-        counter["tree_ticks"] += 1
-
+    counter = {"n": 0, "s": 0.0}
     t0 = time.perf_counter()
     sim = Simulation(load_scenario(ROOT / path))
     build = time.perf_counter() - t0
-    py_trees.behaviour.Behaviour.tick_once = counted  # type: ignore[method-assign]
+    _count_tree_ticks(counter)
     t1 = time.perf_counter()
     if max_ticks is not None:
         while sim.world.tick < max_ticks and not sim.world.mission_done():
@@ -60,8 +79,8 @@ def _mission(path: str, max_ticks: int | None = None) -> dict:
         "run_s": run,
         "fleet_ticks_per_s": s["ticks"] / run,
         "robot_ticks_per_s": s["ticks"] * sim.world.n / run,
-        "tree_ticks": counter["tree_ticks"],
-        "us_per_tree_tick": 1e6 * counter["tree_seconds"] / max(counter["tree_ticks"], 1),
+        "tree_ticks": counter["n"],
+        "us_per_tree_tick": 1e6 * counter["s"] / max(counter["n"], 1),
         "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
     }
 
@@ -119,19 +138,11 @@ def bare_tree_comparison(repeats: int = 20000) -> dict:
     while sim.world.tick < 70:
         sim.step()
     counter = {"n": 0, "s": 0.0}
-    original = py_trees.behaviour.Behaviour.tick_once
-
-    def counted(self: py_trees.behaviour.Behaviour) -> None:
-        t = time.perf_counter()
-        original(self)
-        counter["s"] += time.perf_counter() - t
-        counter["n"] += 1
-
-    py_trees.behaviour.Behaviour.tick_once = counted  # type: ignore[method-assign]
+    restore = _count_tree_ticks(counter)
     ticks0 = sim.world.tick
     while sim.world.tick < ticks0 + 30:
         sim.step()
-    py_trees.behaviour.Behaviour.tick_once = original  # type: ignore[method-assign]
+    restore()
     robot_ticks = 30 * sim.world.n
     return {
         "bare_us_per_tick": bare_us,

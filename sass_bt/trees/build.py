@@ -100,7 +100,9 @@ def build_tree(doc: TreeDocument, *, namespace: str = "/") -> py_trees.behaviour
 
     Every node gets its instance path as attribute :data:`TREE_PATH`.
     """
-    types = node_types()
+    from ..behaviours.lean import LEAN  # the lean twins of stock nodes, same statuses
+
+    types = {name: LEAN.get(cls, cls) for name, cls in node_types().items()}
     return _build(expand(doc, namespace=namespace), types)
 
 

@@ -1,0 +1,352 @@
+"""Lean twins of the composites and decorators the trees use: same statuses, less machinery.
+
+A thousand robots tick their own trees every deliberation round, and py_trees' stock nodes
+spend most of such a tick on bookkeeping: every ``tick()`` is a generator re-created per
+node, ``Behaviour.tick`` builds ``list(Status)`` to validate the result, ``stop()`` formats
+debug f-strings (``Enum.__format__``) before calling ``logging.debug``, and decorators write
+``feedback_message`` f-strings. The classes here subclass the stock ones (so ``isinstance``,
+``memory``, ``num_failures``, ``current_child`` and the class names stay as they were) and
+tick their subtree with plain calls instead:
+
+- :func:`tick` runs one tick of any node: a lean node's ``_run``; a plain leaf (one that
+  keeps ``Behaviour.tick``) inline; anything else through its own ``tick()`` generator.
+- :func:`stop` stops any node the same way.
+
+Statuses, the order of ``initialise``/``update``/``terminate`` calls and ``current_child``
+are those of the stock classes (a property test ticks both side by side); what is dropped is
+the debug logging, ``feedback_message`` and the unused ``iterator`` re-created on stop. A
+lean node's ``tick()`` runs the whole subtree and yields only the node itself.
+"""
+
+from __future__ import annotations
+
+import typing
+from collections.abc import Callable, Iterator
+
+import py_trees
+from py_trees import common
+
+from .needs import LEVELS
+from .needs import NeedsPriority as _NeedsPriority
+from .reflexes import RestartOnChange as _RestartOnChange
+
+Status = common.Status
+RUNNING = Status.RUNNING
+SUCCESS = Status.SUCCESS
+FAILURE = Status.FAILURE
+INVALID = Status.INVALID
+Node = py_trees.behaviour.Behaviour
+
+_PLAIN_TICK = py_trees.behaviour.Behaviour.tick
+_PLAIN_STOP = py_trees.behaviour.Behaviour.stop
+
+
+# ------------------------------------------------------------------ ticking any node
+
+
+def _tick_plain_leaf(node: Node) -> None:
+    """``Behaviour.tick`` without its logging and its ``list(Status)``."""
+    if node.status is not RUNNING:
+        node.initialise()
+    new = node.update()
+    if type(new) is not Status:
+        new = INVALID
+    if new is not RUNNING:
+        stop(node, new)
+    node.status = new
+
+
+def _tick_generic(node: Node) -> None:
+    for _ in node.tick():
+        pass
+
+
+def _stop_plain_leaf(node: Node, new: Status) -> None:
+    node.terminate(new)
+    node.status = new
+
+
+def _stop_generic(node: Node, new: Status) -> None:
+    node.stop(new)
+
+
+_TICKS: dict[type, Callable[[Node], None]] = {}
+_STOPS: dict[type, Callable[[Node, Status], None]] = {}
+
+
+def _classify(cls: type) -> None:
+    run = getattr(cls, "_run", None)
+    if run is not None:
+        _TICKS[cls] = run
+        _STOPS[cls] = cls.stop  # type: ignore[attr-defined]
+        return
+    plain = not issubclass(cls, (py_trees.composites.Composite, py_trees.decorators.Decorator))
+    _TICKS[cls] = (
+        _tick_plain_leaf if plain and cls.tick is _PLAIN_TICK else _tick_generic  # type: ignore[attr-defined]
+    )
+    _STOPS[cls] = (
+        _stop_plain_leaf if plain and cls.stop is _PLAIN_STOP else _stop_generic  # type: ignore[attr-defined]
+    )
+
+
+def tick(node: Node) -> None:
+    """One tick of ``node`` and its subtree (the statuses stock py_trees would give)."""
+    cls = type(node)
+    run = _TICKS.get(cls)
+    if run is None:
+        _classify(cls)
+        run = _TICKS[cls]
+    run(node)
+
+
+def stop(node: Node, new: Status) -> None:
+    """``node.stop(new)``, without the stock debug formatting where the class allows."""
+    cls = type(node)
+    halt = _STOPS.get(cls)
+    if halt is None:
+        _classify(cls)
+        halt = _STOPS[cls]
+    halt(node, new)
+
+
+class _Lean:
+    """Ticks through :func:`tick`; ``tick()`` runs the subtree and yields only the node."""
+
+    def _run(self) -> None:
+        raise NotImplementedError
+
+    def tick_once(self) -> None:
+        self._run()
+
+    def tick(self) -> Iterator[Node]:
+        self._run()
+        yield typing.cast(Node, self)
+
+
+# ------------------------------------------------------------------ composites
+
+
+def _stop_composite(node: py_trees.composites.Composite, new: Status) -> None:
+    """``Composite.stop``: lose the current child and stop the children on INVALID."""
+    if new is INVALID:
+        node.current_child = None
+        for child in node.children:
+            if child.status is not INVALID:
+                stop(child, new)
+    node.terminate(new)
+    node.status = new
+
+
+class Sequence(_Lean, py_trees.composites.Sequence):
+    """``py_trees.composites.Sequence``, lean."""
+
+    def stop(self, new_status: Status = INVALID) -> None:
+        _stop_composite(self, new_status)
+
+    def _run(self) -> None:
+        children = self.children
+        index = 0
+        if self.status is not RUNNING:
+            self.current_child = children[0] if children else None
+            for child in children:
+                if child.status is not INVALID:
+                    stop(child, INVALID)
+            self.initialise()
+        elif self.memory and self.current_child is not None:
+            index = children.index(self.current_child)
+        else:
+            self.current_child = children[0] if children else None
+        if not children:
+            self.current_child = None
+            _stop_composite(self, SUCCESS)
+            return
+        last = len(children) - 1
+        for child in children[index:]:
+            tick(child)
+            status = child.status
+            if status is not SUCCESS:
+                if not self.memory:
+                    for later in children[index + 1 :]:
+                        if later.status is not INVALID:
+                            stop(later, INVALID)
+                if status is not RUNNING:
+                    _stop_composite(self, status)
+                else:
+                    self.status = status
+                return
+            if index < last:
+                index += 1
+                self.current_child = children[index]
+        _stop_composite(self, SUCCESS)
+
+
+class Selector(_Lean, py_trees.composites.Selector):
+    """``py_trees.composites.Selector``, lean."""
+
+    def stop(self, new_status: Status = INVALID) -> None:
+        _stop_composite(self, new_status)
+
+    def _run(self) -> None:
+        children = self.children
+        if self.status is not RUNNING:
+            self.current_child = children[0] if children else None
+            self.initialise()
+        if not children:
+            self.current_child = None
+            _stop_composite(self, FAILURE)
+            return
+        if self.memory:
+            assert self.current_child is not None
+            index = children.index(self.current_child)
+            for child in children[:index]:
+                if child.status is not INVALID:
+                    stop(child, INVALID)
+        else:
+            index = 0
+        previous = self.current_child
+        for child in children[index:]:
+            tick(child)
+            status = child.status
+            if status is RUNNING or status is SUCCESS:
+                self.current_child = child
+                if previous is None or previous is not child:
+                    passed = False
+                    for other in children:
+                        if passed and other.status is not INVALID:
+                            stop(other, INVALID)
+                        passed = passed or other is child
+                if status is SUCCESS:
+                    _stop_composite(self, status)
+                else:
+                    self.status = status
+                return
+        _stop_composite(self, FAILURE)
+        self.current_child = children[-1]
+
+
+class NeedsPriority(_Lean, _NeedsPriority, register=False):
+    """:class:`sass_bt.behaviours.needs.NeedsPriority`, lean."""
+
+    def stop(self, new_status: Status = INVALID) -> None:
+        for child in self.children:
+            if child.status is RUNNING:
+                stop(child, INVALID)
+        self.current_child = None
+        _stop_composite(self, new_status)
+
+    def _run(self) -> None:
+        if self.status is not RUNNING:
+            self.initialise()
+        children = self.children
+        n = len(children)
+        chosen = n - 1
+        for i in range(min(n - 1, len(LEVELS) - 1)):
+            if not self.get_input(f"{LEVELS[i]}_met"):
+                chosen = i
+                break
+        if n == 0:
+            self.stop(SUCCESS)
+            return
+        level = LEVELS[chosen] if chosen < len(LEVELS) else str(chosen)
+        if level != self._last_active:
+            self._set_output("active_need", level)
+            self._last_active = level
+        child = children[chosen]
+        for other in children:
+            if other is not child and other.status is RUNNING:
+                stop(other, INVALID)
+        tick(child)
+        self.current_child = child
+        if child.status is RUNNING:
+            self.status = RUNNING
+        else:
+            self.stop(child.status)
+
+
+# ------------------------------------------------------------------ decorators
+
+
+def _stop_decorator(node: py_trees.decorators.Decorator, new: Status) -> None:
+    """``Decorator.stop``: stop the child on INVALID and whenever it is still running."""
+    node.terminate(new)
+    child = node.decorated
+    if new is INVALID:
+        stop(child, new)
+    if child.status is RUNNING:
+        stop(child, INVALID)
+    node.status = new
+
+
+def _run_decorator(node: py_trees.decorators.Decorator) -> None:
+    """``Decorator.tick``: tick the child, then the decorator's own ``update``."""
+    if node.status is not RUNNING:
+        node.initialise()
+    tick(node.decorated)
+    new = node.update()
+    if type(new) is not Status:
+        new = INVALID
+    if new is not RUNNING:
+        node.stop(new)
+    node.status = new
+
+
+class Retry(_Lean, py_trees.decorators.Retry):
+    """``py_trees.decorators.Retry``, lean (no ``feedback_message``)."""
+
+    def stop(self, new_status: Status) -> None:
+        _stop_decorator(self, new_status)
+
+    def _run(self) -> None:
+        _run_decorator(self)
+
+    def update(self) -> Status:
+        status = self.decorated.status
+        if status is FAILURE:
+            self.failures += 1
+            return RUNNING if self.failures < self.num_failures else FAILURE
+        return RUNNING if status is RUNNING else SUCCESS
+
+
+class SuccessIsRunning(_Lean, py_trees.decorators.SuccessIsRunning):
+    """``py_trees.decorators.SuccessIsRunning``, lean (no ``feedback_message``)."""
+
+    def stop(self, new_status: Status) -> None:
+        _stop_decorator(self, new_status)
+
+    def _run(self) -> None:
+        _run_decorator(self)
+
+    def update(self) -> Status:
+        status = self.decorated.status
+        return RUNNING if status is SUCCESS else status
+
+
+class RestartOnChange(_Lean, _RestartOnChange, register=False):
+    """:class:`sass_bt.behaviours.reflexes.RestartOnChange`, lean."""
+
+    def stop(self, new_status: Status) -> None:
+        _stop_decorator(self, new_status)
+
+    def _run(self) -> None:
+        epoch = self.get_input("epoch")
+        if epoch != self._seen:
+            if self.decorated.status is not INVALID:
+                stop(self.decorated, INVALID)
+            self._seen = epoch
+        _run_decorator(self)
+
+
+LEAN: dict[type, type] = {
+    py_trees.composites.Sequence: Sequence,
+    py_trees.composites.Selector: Selector,
+    py_trees.decorators.Retry: Retry,
+    py_trees.decorators.SuccessIsRunning: SuccessIsRunning,
+    _NeedsPriority: NeedsPriority,
+    _RestartOnChange: RestartOnChange,
+}
+"""Stock class → its lean twin; the tree builder substitutes them."""
+
+
+def lean_class(cls: type) -> type:
+    """The lean twin of ``cls``, or ``cls`` itself when it has none."""
+    return LEAN.get(cls, cls)
