@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench paper setup graphviz clean
+.PHONY: demo test lint bench paper setup graphviz replay-tools clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -25,10 +25,21 @@ graphviz:
 	    echo "note: install Graphviz for PNG tree diagrams: sudo apt-get install graphviz"; \
 	  fi; }
 
+# The replay's browser test drives Debian's Chromium; MP4 animations go through ffmpeg.
+replay-tools:
+	@command -v chromium >/dev/null 2>&1 && command -v ffmpeg >/dev/null 2>&1 || { \
+	  if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
+	      apt-get install -y -qq chromium ffmpeg >/dev/null) || \
+	      echo "note: could not install chromium/ffmpeg; the browser test is skipped, no MP4"; \
+	  else \
+	    echo "note: for the browser test and MP4: sudo apt-get install chromium ffmpeg"; \
+	  fi; }
+
 demo: $(STAMP)
 	$(BIN)/sass run scenarios/static.yaml --out runs/static
 
-test: $(STAMP) graphviz
+test: $(STAMP) graphviz replay-tools
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)

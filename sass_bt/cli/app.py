@@ -13,7 +13,12 @@ from typing import Any
 from ..errors import SassError
 
 # Each of these modules adds its sub-commands with ``register(subparsers)``.
-_SUBCOMMANDS = ("sass_bt.cli.trees", "sass_bt.cli.planners", "sass_bt.cli.experiments")
+_SUBCOMMANDS = (
+    "sass_bt.cli.trees",
+    "sass_bt.cli.planners",
+    "sass_bt.cli.experiments",
+    "sass_bt.cli.replay",
+)
 
 
 def _planner_overrides(values: Sequence[str] | None) -> dict[str, str]:
@@ -94,10 +99,17 @@ def cmd_run(args: argparse.Namespace) -> int:
     from ..sim.plot import plot_trajectories
     from ..sim.simulation import Simulation
 
+    if args.replay and (not args.out or args.no_trace):
+        raise SassError("--replay writes replay.html from the run's outputs", fix="add --out DIR")
     scenario = load_scenario(
         args.scenario, law=args.law, seed=args.seed, planners=_planner_overrides(args.planner)
     )
     sim = Simulation(scenario, tree=args.tree, record_tree=bool(args.out))
+    timeline = None
+    if args.out:
+        from ..replay.timeline import TimelineRecorder
+
+        timeline = TimelineRecorder(sim)
     result = sim.run(progress=not args.quiet)
     print(format_summary(result.summary))
     if args.out:
@@ -111,10 +123,17 @@ def cmd_run(args: argparse.Namespace) -> int:
         plot_trajectories(result, out / "trajectories.png")
         if sim.recorder is not None:
             sim.recorder.write(out / "tree_status.json.gz")
+        if timeline is not None:
+            timeline.write(out / "timeline.json.gz")
         print(
             f"wrote {out / 'results.json'}, {out / 'trace.csv'}, {out / 'trajectories.png'}, "
-            f"{out / 'tree_status.json.gz'}"
+            f"{out / 'tree_status.json.gz'}, {out / 'timeline.json.gz'}"
         )
+        if args.replay:
+            from ..replay import data, html
+
+            page = html.write_html(data.load_run(out), out / "replay.html")
+            print(f"wrote {page} ({page.stat().st_size / 1024:.0f} KB)")
     return 0 if result.status == "completed" else 3
 
 
@@ -137,6 +156,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--tree", help="tree YAML file (default: the scenario's)")
     run.add_argument("--out", help="directory for results.json, trace.csv, trajectories.png")
     run.add_argument("--no-trace", action="store_true", help="do not write trace.csv")
+    run.add_argument(
+        "--replay", action="store_true", help="also write replay.html (see `sass replay`)"
+    )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=cmd_run)
     for module in _SUBCOMMANDS:

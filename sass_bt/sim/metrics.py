@@ -14,6 +14,8 @@ class Metrics:
         self.counts: Counter[str] = Counter()
         self.reasons: dict[str, set[str]] = {}
         self._seen: set[tuple[int, str, Hashable]] = set()
+        # Every counted event as (tick, event, robot, count), for a timeline of the run.
+        self.log: list[tuple[int, str, int, int]] = []
         self.tick = 0
 
     def new_tick(self, tick: int) -> None:
@@ -27,5 +29,6 @@ class Metrics:
                 return
             self._seen.add(mark)
         self.counts[event] += count
+        self.log.append((self.tick, event, robot, count))
         if event.startswith("infeasible.") and isinstance(key, str):
             self.reasons.setdefault(event, set()).add(key)

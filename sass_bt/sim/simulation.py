@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
-from collections.abc import Hashable
+from collections.abc import Callable, Hashable
 from pathlib import Path
 from typing import Any
 
@@ -89,6 +89,8 @@ class Simulation:
             from ..trees.recorder import StatusRecorder
 
             self.recorder = StatusRecorder(self.trees)
+        # Called with the simulation at the end of every tick (e.g. the replay's timeline).
+        self.observers: list[Callable[[Simulation], None]] = []
         self._refresh_tasks()
 
     # ------------------------------------------------------------------ services
@@ -218,6 +220,8 @@ class Simulation:
             self._refresh_tasks()
         if self.recorder is not None:
             self.recorder.snapshot(w.tick)
+        for observe in self.observers:
+            observe(self)
         self.trace.record(w, [self.robots[k].stage if w.alive[k] else "dead" for k in range(w.n)])
         w.tick += 1
 
