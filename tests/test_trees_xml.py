@@ -177,20 +177,26 @@ def test_tree_nodes_model_declares_every_node_type_used() -> None:
         )
         ports = [e for e in elem if e.tag.endswith("_port")]
         assert [(e.tag, e.attrib["name"], e.attrib["type"]) for e in ports] == [
-            ("input_port" if p.direction == "input" else "output_port", p.name, p.type)
+            (
+                "input_port" if p.direction == "input" else "output_port",
+                p.name,
+                xml.cpp_type(p.type),
+            )
             for p in entry.ports
         ]
         for e, p in zip(ports, entry.ports, strict=True):
             assert (e.text or "") == p.description
-            if p.default not in (None, ""):
+            if p.default not in (None, "") and p.direction == "input":
                 assert e.attrib["default"] == catalogue.format_literal(p.default)
+            elif p.direction == "output":  # BT.CPP: an output port's default is a {key}
+                assert "default" not in e.attrib or e.attrib["default"].startswith("{")
     assert declared["IsAtGoal"].tag == "Condition"
     assert declared["NeedsPriority"].tag == "Control"
     assert declared["RestartOnChange"].tag == "Decorator"
     subtrees = {e.attrib["ID"]: e for e in model if e.tag == "SubTree"}
     assert set(subtrees) == {"Selection", "Formation", "Routing"}
     goal = subtrees["Formation"].find("output_port[@name='goal']")
-    assert goal is not None and goal.text == "formation vertex"
+    assert goal is not None and goal.attrib["description"] == "formation vertex"
 
 
 def _walk(spec: NodeSpec) -> list[NodeSpec]:
@@ -302,6 +308,10 @@ def test_nodes_xml_is_a_tree_nodes_model(capsys: pytest.CaptureFixture[str]) -> 
         "Inverter",
         "SuccessIsRunning",
         "FailureIsSuccess",
+        # BT.CPP's own built-ins, and the pre/post conditions it writes as attributes
+        *("Script", "ScriptCondition", "Precondition", "Timeout", "Delay", "RunOnce"),
+        *("SequenceWithMemory", "AlwaysSuccess", "AlwaysFailure", "PrePostConditions"),
+        *(f"Switch{n}" for n in range(2, 7)),
     }
     assert ids == expected
     assert model.find("Action[@ID='ExecuteFormation']/input_port[@name='planner']") is not None

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import py_trees
 
-from . import local, negotiate, operations, perception, reflexes
+from . import builtins, local, negotiate, operations, perception, reflexes
 from .needs import NeedsPriority
 
 CONTROL_NODES: dict[str, type] = {
@@ -28,6 +28,7 @@ CONTROL_NODES: dict[str, type] = {
 __all__ = [
     "CONTROL_NODES",
     "NeedsPriority",
+    "builtins",
     "local",
     "negotiate",
     "operations",

@@ -104,7 +104,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     scenario = load_scenario(
         args.scenario, law=args.law, seed=args.seed, planners=_planner_overrides(args.planner)
     )
-    sim = Simulation(scenario, tree=args.tree, record_tree=bool(args.out))
+    tree = Path(args.tree).resolve() if args.tree else None  # from the current directory
+    sim = Simulation(scenario, tree=tree, record_tree=bool(args.out))
     timeline = None
     if args.out:
         from ..replay.timeline import TimelineRecorder
@@ -153,7 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="KIND=NAME",
         help="swap a planner, e.g. formation=cata-u (repeatable)",
     )
-    run.add_argument("--tree", help="tree YAML file (default: the scenario's)")
+    run.add_argument("--tree", help="tree file, YAML or BT.CPP XML (default: the scenario's)")
     run.add_argument("--out", help="directory for results.json, trace.csv, trajectories.png")
     run.add_argument("--no-trace", action="store_true", help="do not write trace.csv")
     run.add_argument(

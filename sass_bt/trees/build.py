@@ -51,6 +51,8 @@ class Instance:
     namespace: str
     bindings: dict[str, Binding]
     children: tuple[Instance, ...]
+    scope: dict[str, Binding] = dataclasses.field(default_factory=dict)
+    """The remaps of the subtree the node is in (what its scripts' keys resolve through)."""
 
     def iterate(self) -> Iterator[Instance]:
         yield self
@@ -83,7 +85,7 @@ def _expand(
         return Instance(spec, path, ns or "/", bindings, (root,))
     bindings = {port: _resolve(v, ns, table) for port, v in spec.ports.items()}
     children = tuple(_expand(c, doc, ns, table, path) for c in spec.children)
-    return Instance(spec, path, ns or "/", bindings, children)
+    return Instance(spec, path, ns or "/", bindings, children, table)
 
 
 # ------------------------------------------------------------------------------- building
@@ -140,6 +142,9 @@ def _build(inst: Instance, types: dict[str, type]) -> py_trees.behaviour.Behavio
             for port, b in inst.bindings.items()
         }
         node.setup_ports(port_remappings=remaps, subtree_namespace=inst.namespace)
+    bind_scope = getattr(node, "bind_scope", None)
+    if bind_scope is not None:  # scripts of BT.CPP's built-ins
+        bind_scope(namespace=inst.namespace, table=inst.scope)
     setattr(node, TREE_PATH, inst.path)
     return node
 

@@ -93,7 +93,7 @@ def kind_of(name: str, cls: Any) -> str:
         return "control"
     if model.is_decorator(cls):
         return "decorator"
-    if name.startswith(("Is", "Has")):
+    if name.startswith(("Is", "Has")) or name == "ScriptCondition":
         return "condition"
     return "action"
 

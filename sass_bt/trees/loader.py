@@ -27,11 +27,13 @@ from .model import (
     TREE_PORT,
     NodeSpec,
     TreeDocument,
+    children_problem,
     is_composite,
     is_decorator,
     is_ports_class,
     is_reference,
     node_types,
+    param_problem,
     planner_kind,
 )
 
@@ -118,6 +120,10 @@ def check_tree_file(
     path: str | Path, *, _including: tuple[str, ...] = ()
 ) -> tuple[TreeDocument | None, list[TreeError]]:
     """Parse and validate a tree file; return the document (if valid) and every error."""
+    if Path(path).suffix.lower() == ".xml" and not _including:  # BehaviorTree.CPP XML
+        from .xml import check_xml_file
+
+        return check_xml_file(path)
     try:
         data, lines = load_yaml(path)
     except UnicodeDecodeError:
@@ -526,6 +532,8 @@ class _Context:
                 )
             elif not is_composite(cls) and not is_decorator(cls) and raw_children:
                 chk.error((*where, "children"), path, f"'{ntype}' is a leaf and takes no children")
+            if problem := children_problem(ntype, len(raw_children)):
+                chk.error((*where, "children"), path, problem)
             if ntype == "NeedsPriority" and len(raw_children) > len(LEVELS):
                 chk.error(
                     (*where, "children"),
@@ -626,6 +634,8 @@ class _Context:
             want = allowed[key]
             if not isinstance(value, want) or (want is int and isinstance(value, bool)):
                 chk.error(at, path, f"parameter '{key}' must be {want.__name__}, got {value!r}")
+            elif problem := param_problem(ntype, key, value):
+                chk.error(at, path, problem)
             elif key == "policy" and value not in PARALLEL_POLICIES:
                 chk.error(
                     at,

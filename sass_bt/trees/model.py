@@ -31,6 +31,96 @@ REQUIRED_PARAMS: dict[str, tuple[str, ...]] = {
 }
 PARALLEL_POLICIES = ("SuccessOnAll", "SuccessOnOne")
 
+# BT.CPP's built-ins (sass_bt/behaviours/builtins.py): their parameters and what is refused.
+STATUSES = ("SUCCESS", "FAILURE", "RUNNING")
+PRE_CONDITIONS = ("_failureIf", "_successIf", "_skipIf", "_while")
+POST_CONDITIONS = ("_onSuccess", "_onFailure", "_onHalted", "_post")
+REFUSED = {
+    "_skipIf": "py_trees has no SKIPPED status (a skipped node is neither success nor failure "
+    "to its parent)",
+    "_while": "py_trees has no SKIPPED status, which '_while' returns when its condition is false",
+}
+"""Pre-conditions without a py_trees meaning, and why."""
+SWITCH_SIZES = range(2, 7)
+SCRIPT_PARAMS = ("code", "if", *PRE_CONDITIONS, *POST_CONDITIONS)
+CONDITION_PARAMS = ("if", "_failureIf", "_successIf", "_skipIf", "_while")
+
+CONTROL_PARAMS |= {
+    "Script": {"code": str},
+    "ScriptCondition": {"code": str},
+    "Precondition": {"if": str, "else": str},
+    "PrePostConditions": {k: str for k in (*PRE_CONDITIONS, *POST_CONDITIONS)},
+    "Timeout": {"msec": int},
+    "Delay": {"delay_msec": int},
+    "RunOnce": {"then_skip": bool},
+    "SequenceWithMemory": {},
+    **{
+        f"Switch{n}": {"variable": str, **{f"case_{i}": str for i in range(1, n + 1)}}
+        for n in SWITCH_SIZES
+    },
+}
+REQUIRED_PARAMS |= {
+    "Script": ("code",),
+    "ScriptCondition": ("code",),
+    "Precondition": ("if",),
+    "Timeout": ("msec",),
+    "Delay": ("delay_msec",),
+    **{f"Switch{n}": ("variable",) for n in SWITCH_SIZES},
+}
+
+
+def param_problem(node_type: str, key: str, value: Any) -> str | None:
+    """What is wrong with a built-in's parameter value (scripts parse), checked at load."""
+    from . import expr
+
+    if node_type == "PrePostConditions" and key in REFUSED:
+        return f"'{key}' is not supported: {REFUSED[key]}"
+    if node_type == "RunOnce" and key == "then_skip" and value is True:
+        return "'then_skip: true' is not supported: py_trees has no SKIPPED status"
+    if node_type == "Precondition" and key == "else" and value not in STATUSES:
+        extra = " (py_trees has no SKIPPED status)" if value == "SKIPPED" else ""
+        return f"'else' must be one of {', '.join(STATUSES)}, got {value!r}{extra}"
+    if key in SCRIPT_PARAMS and isinstance(value, str):
+        condition = key in CONDITION_PARAMS or (key == "code" and node_type == "ScriptCondition")
+        try:
+            (expr.parse_condition if condition else expr.parse)(value)
+        except expr.ScriptError as exc:
+            return f"script {value!r} of '{key}': {exc}"
+    if key in ("msec", "delay_msec") and isinstance(value, int) and value < 0:
+        return f"'{key}' must be >= 0, got {value}"
+    if key == "variable" and isinstance(value, str) and not is_reference(value):
+        return f"'variable' names a blackboard key as '{{key}}', got {value!r}"
+    return None
+
+
+def children_problem(node_type: str, count: int) -> str | None:
+    """A built-in that takes a fixed number of children (``SwitchN``: N cases + default)."""
+    if node_type.startswith("Switch") and node_type[6:].isdigit():
+        want = int(node_type[6:]) + 1
+        if count != want:
+            return (
+                f"'{node_type}' takes {want} children (case_1..case_{want - 1}, then the "
+                f"default), has {count}"
+            )
+    return None
+
+
+def script_keys(params: dict[str, Any]) -> set[str]:
+    """The blackboard keys a built-in's scripts and ``variable`` read or write."""
+    from . import expr
+
+    keys: set[str] = set()
+    for key, value in params.items():
+        if key in SCRIPT_PARAMS and isinstance(value, str):
+            try:
+                keys |= expr.parse(value).keys()
+            except expr.ScriptError:
+                continue
+        elif key == "variable" and is_reference(value):
+            keys.add(reference_key(value))
+    return keys
+
+
 PLANNER_KINDS: dict[str, str] = {
     "ExecuteSelection": "selection",
     "ExecuteFormation": "formation",
@@ -45,9 +135,9 @@ PLANNER_KINDS: dict[str, str] = {
 def node_types() -> dict[str, type]:
     """Every node type a tree may name: ports-enabled classes and py_trees control nodes."""
     from .. import behaviours
-    from ..behaviours import local  # noqa: F401  (registers its node types)
+    from ..behaviours import builtins, local  # noqa: F401  (registers its node types)
 
-    table: dict[str, type] = dict(behaviours.CONTROL_NODES)
+    table: dict[str, type] = dict(behaviours.CONTROL_NODES) | builtins.NODES
     for tag, cls in py_trees.ports.get_ports_registry().items():
         if cls.__module__.startswith("sass_bt") or tag not in table:
             table[tag] = cls

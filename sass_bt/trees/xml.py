@@ -28,41 +28,62 @@ import yaml
 from ..errors import TreeError
 from ..yamlio import Located
 from . import catalogue, loader
-from .model import FORMAT_VERSION, NodeSpec, TreeDocument, is_ports_class, is_reference, node_types
+from .model import (
+    CONTROL_PARAMS,
+    FORMAT_VERSION,
+    POST_CONDITIONS,
+    PRE_CONDITIONS,
+    SWITCH_SIZES,
+    NodeSpec,
+    TreeDocument,
+    is_ports_class,
+    is_reference,
+    node_types,
+    reference_key,
+    script_keys,
+)
 
 DIALECTS = ("btcpp", "py_trees")
 BTCPP_FORMAT = "4"
 
 _BTCPP_BUILTINS = {
-    "AlwaysFailure",
-    "AlwaysSuccess",
-    "Delay",
     "IfThenElse",
     "ManualSelector",
     "ParallelAll",
-    "Precondition",
-    "RunOnce",
-    "Script",
-    "ScriptCondition",
-    "SequenceWithMemory",
     "SetBlackboard",
     "Sleep",
-    "Switch2",
-    "Switch3",
-    "Switch4",
-    "Switch5",
-    "Switch6",
-    "Timeout",
     "WhileDoElse",
     "ForceFailure",
     "LoopDouble",
     "LoopString",
+    "LoopInt",
+    "LoopBool",
     "UnsetBlackboard",
     "WasEntryUpdated",
     "SkipUnlessUpdated",
     "WaitValueUpdate",
+    "EntryUpdated",
+    "TryCatch",
+    "AsyncSequence",
+    "AsyncFallback",
 }
 """BT.CPP built-ins without an equivalent here (importing one is an unknown-type error)."""
+_BUILTINS = {
+    "Script",
+    "ScriptCondition",
+    "Precondition",
+    "Timeout",
+    "Delay",
+    "RunOnce",
+    "SequenceWithMemory",
+    "AlwaysSuccess",
+    "AlwaysFailure",
+    *(f"Switch{n}" for n in SWITCH_SIZES),
+}
+"""BT.CPP built-ins implemented here (sass_bt/behaviours/builtins.py), by BT.CPP's name."""
+_CONDITION_ATTRS = (*PRE_CONDITIONS, *POST_CONDITIONS)
+_CPP_TYPES = {"int": "int", "float": "double", "str": "std::string", "bool": "bool"}
+"""Port types as BT.CPP names them, where a C++ equivalent exists."""
 
 _BTCPP_DECORATORS = {
     "Inverter": "Inverter",
@@ -78,14 +99,26 @@ _BTCPP_CONTROLS = {
     "RetryUntilSuccessful",
     "Repeat",
     *_BTCPP_DECORATORS.values(),
+    *_BUILTINS,
 }
 """BT.CPP's own names for py_trees' control nodes: Groot2 knows them, so no model is written."""
-_BTCPP_NAMES = {"Sequence", "Selector", "Parallel", "Retry", "Repeat", *_BTCPP_DECORATORS}
+_BTCPP_NAMES = {
+    "Sequence",
+    "Selector",
+    "Parallel",
+    "Retry",
+    "Repeat",
+    "PrePostConditions",
+    *_BTCPP_DECORATORS,
+    *_BUILTINS,
+}
 """Our names of the node types exported under one of BT.CPP's own names."""
 _MODEL_TAGS = {"action": "Action", "condition": "Condition", "control": "Control"}
 _MODEL_TAGS |= {"decorator": "Decorator"}
 _PORT_TAGS = {"in": "input_port", "out": "output_port", "inout": "inout_port"}
 _EXPLICIT = {"Action", "Condition", "Control", "Decorator"}
+_AUTOREMAP = "\0autoremap"
+"""Marks a SubTree with ``_autoremap`` until :func:`_expand_autoremap` has remapped it."""
 
 
 # ---------------------------------------------------------------------------------- export
@@ -157,28 +190,43 @@ def _control(spec: NodeSpec, dialect: str, path: str) -> tuple[str, dict[str, st
         return "RetryUntilSuccessful", {"num_attempts": _attr(p["num_failures"])}
     if spec.type == "Repeat":
         return "Repeat", {"num_cycles": _attr(p["num_success"])}
-    return _BTCPP_DECORATORS.get(spec.type, spec.type), {}
+    if spec.type == "RunOnce":
+        return "RunOnce", {"then_skip": "false"}
+    return _BTCPP_DECORATORS.get(spec.type, spec.type), {k: _attr(v) for k, v in p.items()}
 
 
 def _export_node(
-    spec: NodeSpec, parent: ET.Element, dialect: str, used: dict[str, None], path: str
+    spec: NodeSpec,
+    parent: ET.Element,
+    dialect: str,
+    used: dict[str, None],
+    path: str,
+    conditions: dict[str, str] | None = None,
 ) -> None:
-    _comment(parent, spec.description)
+    if spec.type == "PrePostConditions":  # BT.CPP writes them as attributes of the node
+        extra = {k: str(v) for k, v in spec.params.items()}
+        if spec.description:
+            extra["_description"] = spec.description
+        _export_node(spec.children[0], parent, dialect, used, path, {**extra, **(conditions or {})})
+        return
+    meta = dict(conditions or {})
+    if spec.description and "_description" not in meta:
+        meta["_description"] = spec.description
     if spec.type == "SubTree":
         attrs = {"ID": spec.tree or "", "name": spec.name}
         attrs.update({k: _attr(v) for k, v in spec.remap.items()})
-        ET.SubElement(parent, "SubTree", attrs)
+        ET.SubElement(parent, "SubTree", {**attrs, **meta})
         return
     if not is_ports_class(node_types().get(spec.type)):
         tag, attrs = _control(spec, dialect, path)
         if tag not in _BTCPP_CONTROLS:
             used[spec.type] = None  # a py_trees node BT.CPP does not know: declare it
-        elem = ET.SubElement(parent, tag, {"name": spec.name, **attrs})
+        elem = ET.SubElement(parent, tag, {"name": spec.name, **attrs, **meta})
     else:
         used[spec.type] = None
         attrs = {"name": spec.name}
         attrs.update({k: _attr(v) for k, v in spec.ports.items()})
-        elem = ET.SubElement(parent, spec.type, attrs)
+        elem = ET.SubElement(parent, spec.type, {**attrs, **meta})
     for child in spec.children:
         _export_node(child, elem, dialect, used, path)
 
@@ -201,9 +249,12 @@ def node_models(
             continue  # BT.CPP has its own, under its own names
         elem = ET.SubElement(model, _MODEL_TAGS[entry.kind], {"ID": name})
         for port in entry.ports:
-            attrs = {"name": port.name, "type": port.type}
-            if port.default is not None and catalogue.format_literal(port.default) != "":
-                attrs["default"] = catalogue.format_literal(port.default)  # BT.CPP: "" = none
+            attrs = {"name": port.name, "type": cpp_type(port.type)}
+            default = port.default
+            if default is not None and catalogue.format_literal(default) != "":
+                text = catalogue.format_literal(default)  # BT.CPP: "" = none
+                if port.direction == "input" or is_reference(text):
+                    attrs["default"] = text  # an output port's default is a {key} only
             tag = "input_port" if port.direction == "input" else "output_port"
             ET.SubElement(elem, tag, attrs).text = port.description or None
         if entry.description:
@@ -216,11 +267,18 @@ def node_models(
                 continue
             elem = ET.SubElement(model, "SubTree", {"ID": tname})
             for tport in ports.values():
-                tag = _PORT_TAGS[tport.direction]
-                ET.SubElement(elem, tag, {"name": tport.name}).text = tport.description or None
+                attrs = {"name": tport.name}
+                if tport.description:
+                    attrs["description"] = tport.description  # as BT.CPP's subtree model
+                ET.SubElement(elem, _PORT_TAGS[tport.direction], attrs)
             if desc:
                 ET.SubElement(elem, "description").text = desc
     return model
+
+
+def cpp_type(name: str) -> str:
+    """A port type as BT.CPP names it (``float`` is ``double``), else as we do."""
+    return _CPP_TYPES.get(name, name)
 
 
 def tree_nodes_model_xml() -> str:
@@ -339,6 +397,16 @@ def xml_to_data(text: str, *, path: str) -> tuple[dict[str, Any], Located]:
             line=root.line,
             fix=f'export it as BTCPP_format="{BTCPP_FORMAT}" (Groot2 converts older files)',
         )
+    for c in root.children:
+        if c.tag not in ("BehaviorTree", "TreeNodesModel"):
+            raise TreeError(
+                f"<{c.tag}> is not supported",
+                file=path,
+                line=c.line,
+                fix="merge included files into one (<include> is not supported)"
+                if c.tag == "include"
+                else "a file holds <BehaviorTree> and <TreeNodesModel> elements",
+            )
     bts = [c for c in root.children if c.tag == "BehaviorTree"]
     if not bts:
         raise TreeError("no <BehaviorTree>", file=path, line=root.line)
@@ -357,12 +425,17 @@ def xml_to_data(text: str, *, path: str) -> tuple[dict[str, Any], Located]:
         data["description"] = head
     trees: dict[str, Any] = {}
     declared: dict[str, dict[str, str]] = {}
+    defaults: dict[str, dict[str, str]] = {}
+    """A subtree model's port defaults: what a SubTree that does not remap the port gets."""
     for tid, model in models.items():
         ports: dict[str, str] = {}
         for p in model.children:
             direction = {"input_port": "in", "output_port": "out", "inout_port": "inout"}.get(p.tag)
             if direction and "name" in p.attrib:
-                ports[p.attrib["name"]] = f"{direction}: {' '.join(p.text.split())}".rstrip()
+                text = p.attrib.get("description") or p.text
+                ports[p.attrib["name"]] = f"{direction}: {' '.join(text.split())}".rstrip()
+                if "default" in p.attrib:
+                    defaults.setdefault(tid, {})[p.attrib["name"]] = p.attrib["default"]
         declared[tid] = ports
     types = catalogue.catalogue()
     for bt in bts:
@@ -370,8 +443,8 @@ def xml_to_data(text: str, *, path: str) -> tuple[dict[str, Any], Located]:
         where: tuple[str | int, ...] = ("trees", tid)
         lines[where] = bt.line
         body: dict[str, Any] = {}
-        if bt.note:
-            body["description"] = bt.note
+        if bt.attrib.get("_description") or bt.note:
+            body["description"] = " ".join((bt.attrib.get("_description") or bt.note).split())
         tmodel = models.get(tid)
         if tmodel is not None:
             desc = next((c for c in tmodel.children if c.tag == "description"), None)
@@ -388,11 +461,32 @@ def xml_to_data(text: str, *, path: str) -> tuple[dict[str, Any], Located]:
                 line=bt.line,
                 place=tid,
             )
-        body["root"] = _node(bt.children[0], (*where, "root"), lines, types, declared)
+        body["root"] = _node(bt.children[0], (*where, "root"), lines, types, declared, path)
         trees[tid] = body
     data["trees"] = trees
     lines[("trees",)] = bts[0].line
+    _apply_defaults(data, defaults)
+    _expand_autoremap(data)
     return data, lines
+
+
+def _apply_defaults(data: dict[str, Any], defaults: dict[str, dict[str, str]]) -> None:
+    """A SubTree that does not remap a port with a model default remaps it to the default."""
+
+    def visit(node: dict[str, Any]) -> None:
+        for child in node.get("children", []):
+            if isinstance(child, dict):
+                visit(child)
+        if node.get("type") != "SubTree" or node.get(_AUTOREMAP):
+            return
+        for port, value in defaults.get(str(node.get("tree", "")), {}).items():
+            remap = node.setdefault("remap", {})
+            if port not in remap:
+                remap[port] = _literal(value, None)
+
+    for body in data.get("trees", {}).values():
+        if isinstance(body, dict) and isinstance(body.get("root"), dict):
+            visit(body["root"])
 
 
 def _literal(value: str, port: catalogue.PortDoc | None) -> Any:
@@ -433,10 +527,28 @@ def _node(
     lines: Located,
     types: dict[str, catalogue.NodeTypeDoc],
     declared: dict[str, dict[str, str]],
+    path: str,
 ) -> dict[str, Any]:
+    attrib = dict(x.attrib)
+    conditions = {k: attrib.pop(k) for k in _CONDITION_ATTRS if k in attrib}
+    if conditions:  # BT.CPP's pre/post conditions: a PrePostConditions decorator around it
+        wrapped = _X(x.tag, attrib, x.line, x.note)
+        wrapped.children = x.children
+        name = attrib.get("name") or (attrib.get("ID", x.tag) if x.tag in _EXPLICIT else x.tag)
+        lines[where] = x.line
+        lines[(*where, "type")] = x.line
+        lines[(*where, "params")] = x.line
+        for k in conditions:
+            lines[(*where, "params", k)] = x.line
+        lines[(*where, "children")] = x.line
+        return {
+            "type": "PrePostConditions",
+            "name": name,
+            "params": conditions,
+            "children": [_node(wrapped, (*where, "children", 0), lines, types, declared, path)],
+        }
     lines[where] = x.line
     tag = x.tag
-    attrib = dict(x.attrib)
     if tag in _EXPLICIT and "ID" in attrib:  # <Action ID="X"> is <X>
         tag = attrib.pop("ID")
     out: dict[str, Any] = {}
@@ -446,24 +558,29 @@ def _node(
     if "name" in attrib:
         out["name"] = attrib.pop("name")
         lines[(*where, "name")] = x.line
-    if x.note:
-        out["description"] = x.note
+    description = attrib.pop("_description", "") or x.note
+    if description:
+        out["description"] = " ".join(description.split())
     if ntype == "SubTree":
         tid = attrib.pop("ID", "")
         out["tree"] = tid
-        auto = attrib.pop("_autoremap", "false").lower() == "true"
+        if attrib.pop("_autoremap", "false").strip().lower() in ("true", "1"):
+            out[_AUTOREMAP] = True
         remap: dict[str, Any] = {}
-        if auto:
-            for pname in declared.get(tid, {}):
-                remap[pname] = f"{{{pname}}}"
         for k, v in attrib.items():
             if not k.startswith("_"):
+                if v.strip() == "{=}":
+                    v = f"{{{k}}}"
+                _refuse_root_key(v, x, path=path, place=k)
                 remap[k] = _literal(v, None)
                 lines[(*where, "remap", k)] = x.line
         if remap:
             out["remap"] = remap
             lines[(*where, "remap")] = x.line
         return out
+    if ntype in _BUILTINS or ntype == "PrePostConditions":
+        params.update(_builtin_params(ntype, attrib))
+        attrib.clear()
     if params:
         out["params"] = params
         lines[(*where, "params")] = x.line
@@ -473,19 +590,133 @@ def _node(
     ports: dict[str, Any] = {}
     for k, v in attrib.items():
         if k.startswith("_"):
-            continue  # BT.CPP metadata (_uid, _fullpath, scripts)
+            continue  # Groot2's bookkeeping (_uid, _fullpath); conditions are handled above
+        if v.strip() == "{=}":  # BT.CPP 4: the key of the port's own name
+            v = f"{{{k}}}"
+        _refuse_root_key(v, x, path=path, place=k)
         ports[k] = _literal(v, entry.port(k) if entry else None)
         lines[(*where, "ports", k)] = x.line
     if ports:
         out["ports"] = ports
         lines[(*where, "ports")] = x.line
     if x.children:
-        out["children"] = [
-            _node(c, (*where, "children", i), lines, types, declared)
+        children = [
+            _node(c, (*where, "children", i), lines, types, declared, path)
             for i, c in enumerate(x.children)
         ]
+        _name_siblings(children)
+        out["children"] = children
         lines[(*where, "children")] = x.children[0].line
     return out
+
+
+def _name_siblings(children: list[dict[str, Any]]) -> None:
+    """BT.CPP does not require names: an unnamed node is named after its type, numbered
+    where siblings share it (``Script``, ``Script_2``)."""
+    taken = {c["name"] for c in children if "name" in c}
+    count: dict[str, int] = {}
+    for child in children:
+        if "name" in child:
+            continue
+        base = str(child.get("type", "node"))
+        name = base
+        while name in taken:
+            count[base] = count.get(base, 1) + 1
+            name = f"{base}_{count[base]}"
+        if name != base or sum(1 for c in children if c.get("type") == base) > 1:
+            child["name"] = name
+        taken.add(name)
+
+
+def _refuse_root_key(value: str, x: _X, *, path: str, place: str) -> None:
+    if value.strip().startswith("{@"):
+        raise TreeError(
+            f"port '{place}': root-blackboard keys ('{{@key}}') are not supported",
+            file=path,
+            line=x.line,
+            fix="remap the key through the SubTree nodes instead",
+        )
+
+
+def _builtin_params(ntype: str, attrib: dict[str, str]) -> dict[str, Any]:
+    """A built-in's attributes as its parameters, typed as it declares them."""
+    want = CONTROL_PARAMS.get(ntype, {})
+    out: dict[str, Any] = {}
+    if ntype == "RunOnce" and "then_skip" not in attrib:
+        out["then_skip"] = True  # BT.CPP's default (refused by validation: no SKIPPED here)
+    for k, v in attrib.items():
+        if k.startswith("_") and k not in want:
+            continue  # BT.CPP metadata (_uid, _fullpath)
+        t = want.get(k, str)
+        if t is bool:
+            low = v.strip().lower()
+            out[k] = low in ("true", "1") if low in ("true", "1", "false", "0") else v
+        elif t is int:
+            try:
+                out[k] = int(v)
+            except ValueError:
+                out[k] = v
+        else:
+            out[k] = v
+    return out
+
+
+def _expand_autoremap(data: dict[str, Any]) -> None:
+    """``_autoremap="true"``: every key of the subtree is the parent's key of that name.
+
+    BT.CPP shares every key (not only declared ports) except those starting with ``_``; here
+    the SubTree remaps each key its tree uses (ports, scripts, nested subtrees' remaps, and
+    the keys of nested auto-remapped subtrees), declaring the undeclared ones ``inout``.
+    """
+    trees = data.get("trees", {})
+    memo: dict[str, set[str]] = {}
+
+    def keys_of(tid: str, stack: tuple[str, ...]) -> set[str]:
+        if tid in memo:
+            return memo[tid]
+        if tid in stack or tid not in trees:
+            return set()  # recursion and unknown trees are reported by validation
+        found: set[str] = set()
+        body = trees[tid]
+        if isinstance(body, dict) and isinstance(body.get("root"), dict):
+            _node_keys(body["root"], found, (*stack, tid))
+        memo[tid] = found
+        return found
+
+    def _node_keys(node: dict[str, Any], found: set[str], stack: tuple[str, ...]) -> None:
+        values = [*node.get("ports", {}).values(), *node.get("remap", {}).values()]
+        found |= {reference_key(v) for v in values if is_reference(v)}
+        found |= script_keys(node.get("params", {}))
+        if node.get(_AUTOREMAP):
+            inner = keys_of(str(node.get("tree", "")), stack)
+            found |= inner - set(node.get("remap", {}))
+        for child in node.get("children", []):
+            if isinstance(child, dict):
+                _node_keys(child, found, stack)
+
+    def apply(node: dict[str, Any]) -> None:
+        for child in node.get("children", []):
+            if isinstance(child, dict):
+                apply(child)
+        if not node.pop(_AUTOREMAP, False):
+            return
+        tid = str(node.get("tree", ""))
+        remap = node.setdefault("remap", {})
+        body = trees.get(tid)
+        if not isinstance(body, dict):
+            return
+        ports = body.setdefault("ports", {})
+        for key in sorted(keys_of(tid, ()) | set(ports)):
+            if key.startswith("_") or key in remap:
+                continue
+            remap[key] = f"{{{key}}}"
+            ports.setdefault(key, "inout:")
+        if not remap:
+            node.pop("remap")
+
+    for body in trees.values():
+        if isinstance(body, dict) and isinstance(body.get("root"), dict):
+            apply(body["root"])
 
 
 def _control_from(tag: str, attrib: dict[str, str]) -> tuple[str, dict[str, Any]]:
