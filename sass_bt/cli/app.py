@@ -18,6 +18,7 @@ _SUBCOMMANDS = (
     "sass_bt.cli.planners",
     "sass_bt.cli.experiments",
     "sass_bt.cli.replay",
+    "sass_bt.cli.launch",
 )
 
 
@@ -95,6 +96,10 @@ def format_summary(s: dict[str, Any]) -> str:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    if args.runtime == "zenoh":
+        from .launch import run_zenoh
+
+        return run_zenoh(args)
     from ..scenario.schema import load_scenario
     from ..sim.plot import plot_trajectories
     from ..sim.simulation import Simulation
@@ -161,6 +166,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--replay", action="store_true", help="also write replay.html (see `sass replay`)"
     )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument(
+        "--runtime",
+        choices=("sim", "zenoh"),
+        default="sim",
+        help="sim: one process; zenoh: a world process and one process per robot",
+    )
+    run.add_argument("--run-id", help="key prefix sass/<id>/ of a zenoh run (default: random)")
     run.set_defaults(func=cmd_run)
     for module in _SUBCOMMANDS:
         try:
