@@ -11,6 +11,7 @@ import pytest
 from py_trees.parsers.behaviour_tree_xml import parse_behaviour_tree_xml
 from py_trees.ports import PortsMixin
 
+from sass_bt.behaviours.ports import ROBOT_PORTS
 from sass_bt.cli.app import main
 from sass_bt.trees import build_tree, catalogue, load_tree_file, xml
 from sass_bt.trees.model import NodeSpec, TreeDocument
@@ -24,7 +25,8 @@ def canonical(root: py_trees.behaviour.Behaviour, *, last_name: bool = False) ->
     """Structure, node types, names, parameters and resolved blackboard keys, pre-order.
 
     A port bound to a literal shows its value; one left unbound shows as ``<unbound>``
-    (py_trees gives it a key with the node's uuid).
+    (py_trees gives it a key with the node's uuid; our builder binds an unbound robot port,
+    ``ROBOT_PORTS``, to the robot's own key).
     """
     storage = py_trees.blackboard.Blackboard.storage
     rows: list[Any] = []
@@ -44,7 +46,7 @@ def canonical(root: py_trees.behaviour.Behaviour, *, last_name: bool = False) ->
                 key = node._get_blackboard_key(port)
                 if key.endswith("__const"):
                     ports[port] = ("literal", storage[key])
-                elif str(node.id) in key:
+                elif str(node.id) in key or (port in ROBOT_PORTS and key.endswith(f"/{port}")):
                     ports[port] = "<unbound>"
                 else:
                     ports[port] = key

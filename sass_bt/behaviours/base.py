@@ -6,8 +6,8 @@ from typing import Any
 
 import py_trees
 
-from ..sim.robot import RobotInterface
 from .ports import FastPortsMixin
+from .protocol import RobotProtocol
 
 
 class SassBehaviour(FastPortsMixin, py_trees.behaviour.Behaviour):
@@ -17,7 +17,7 @@ class SassBehaviour(FastPortsMixin, py_trees.behaviour.Behaviour):
 
     def __init__(self, name: str, **kwargs: Any) -> None:
         super().__init__(name=name, **kwargs)
-        self._io: RobotInterface | None = None
+        self._io: RobotProtocol | None = None
 
     def setup(self, **kwargs: Any) -> None:
         robot = kwargs.get("robot")
@@ -25,7 +25,7 @@ class SassBehaviour(FastPortsMixin, py_trees.behaviour.Behaviour):
             self._io = robot
 
     @property
-    def io(self) -> RobotInterface:
+    def io(self) -> RobotProtocol:
         if self._io is None:
             raise RuntimeError(f"{self.name}: tree.setup(robot=...) was not called")
         return self._io

@@ -12,6 +12,7 @@ from __future__ import annotations
 from py_trees.ports import PortInformation as Port
 
 from ..planning.api import Infeasible, RouteAgent, RoutingPlan, RoutingRequest
+from . import ports
 from .base import S, SassBehaviour
 
 
@@ -32,11 +33,11 @@ class ExecuteRouteLocally(SassBehaviour):
             description="how far the robot looks for others (0 = as far as one tick can matter)",
         ),
     }
-    OUTPUT_PORTS: dict[str, Port] = {}
+    OUTPUT_PORTS = {"activity": ports.ACTIVITY}
 
     def update(self) -> S:
         io = self.io
-        io.stage = "routing"
+        self._set_output("activity", "routing")
         pos = io.position
         gx, gy = self.get_input("goal")
         agent = RouteAgent(

@@ -11,6 +11,7 @@ from typing import Any
 from py_trees.ports import PortInformation as Port
 
 from ..negotiation import agreement
+from . import ports
 from .base import S, SassBehaviour
 from .protocol import Delivery
 
@@ -64,10 +65,11 @@ class CommunicateState(_Exchange):
     OUTPUT_PORTS = {
         "data": Port(tuple, description="robot data held, own first"),
         "complete": Port(bool, description="information equilibrium reached"),
+        "activity": ports.ACTIVITY,
     }
 
     def update(self) -> S:
-        self.io.stage = self.get_input("topic")
+        self._set_output("activity", self.get_input("topic"))
         topic = _topic(self.get_input("topic"), self.get_input("epoch"), self.get_input("group"))
         got = self._exchange(topic, self.get_input("self"))
         if got is None:
@@ -92,10 +94,11 @@ class Negotiate(_Exchange):
     OUTPUT_PORTS = {
         "received": Port(tuple, description="(queue, plan) of the others"),
         "complete": Port(bool, description="heard from every participant"),
+        "activity": ports.ACTIVITY,
     }
 
     def update(self) -> S:
-        self.io.stage = self.get_input("topic")
+        self._set_output("activity", self.get_input("topic"))
         topic = _topic(
             self.get_input("topic"),
             self.get_input("epoch"),

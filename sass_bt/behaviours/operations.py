@@ -21,7 +21,9 @@ from ..planning.api import (
     SelectionRequest,
     TaskInfo,
 )
+from . import ports
 from .base import S, SassBehaviour
+from .protocol import RobotProtocol
 
 
 def _ids(robots: tuple[RobotInfo, ...]) -> tuple[int, ...]:
@@ -29,7 +31,7 @@ def _ids(robots: tuple[RobotInfo, ...]) -> tuple[int, ...]:
 
 
 def _shared_ranking(
-    io: Any, ranked: tuple[RobotInfo, ...], tasks: tuple[TaskInfo, ...] | None
+    io: RobotProtocol, ranked: tuple[RobotInfo, ...], tasks: tuple[TaskInfo, ...] | None
 ) -> tuple[tuple[RobotInfo, ...], tuple[int, ...], int]:
     """The queue and plan digest of ``ranked``, computed once per tick for all robots that
     ranked the very same data in the same order (a whole group does, once it agrees).
@@ -47,7 +49,7 @@ def _shared_ranking(
     return shared, queue, digest
 
 
-def _shared_plan(io: Any, kind: str, request: Any, planner: str, *parts: object) -> Any:
+def _shared_plan(io: RobotProtocol, kind: str, request: Any, planner: str, *parts: object) -> Any:
     """``io.plan`` for a request made of ``parts``, found by their identities first: hashing
     a big request (a swarm's data) for every robot costs more than the rest of the step."""
 
@@ -78,11 +80,12 @@ class PlanSelection(SassBehaviour):
         "queue": Port(tuple, description="priority queue (robot ids)"),
         "plan": Port(int, description="digest of the queue's data and the tasks"),
         "ranked": Port(tuple, description="robot data in queue order"),
+        "activity": ports.ACTIVITY,
     }
 
     def update(self) -> S:
         io = self.io
-        io.stage = "selection"
+        self._set_output("activity", "selection")
         ranked = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
         ranked, queue, digest = _shared_ranking(io, ranked, self.get_input("tasks"))
         self._set_output("queue", queue)
@@ -208,11 +211,12 @@ class PlanFormation(SassBehaviour):
         "queue": Port(tuple, description="group priority queue (robot ids)"),
         "plan": Port(int, description="digest of the queue's data"),
         "ranked": Port(tuple, description="members' data in queue order"),
+        "activity": ports.ACTIVITY,
     }
 
     def update(self) -> S:
         io = self.io
-        io.stage = "formation"
+        self._set_output("activity", "formation")
         if _task(self.get_input("tasks"), self.get_input("task")) is None:
             return S.FAILURE
         ranked = sort_queue(self.get_input("data"), io.priority_keys(), self.get_input("level"))
@@ -296,11 +300,14 @@ class PlanRoute(SassBehaviour):
         "goal": Port(tuple, description="goal (x, y)"),
         "self": Port(object, description="this robot's datum"),
     }
-    OUTPUT_PORTS = {"proposal": Port(tuple, description="(datum, position, step, goal, blocked)")}
+    OUTPUT_PORTS = {
+        "proposal": Port(tuple, description="(datum, position, step, goal, blocked)"),
+        "activity": ports.ACTIVITY,
+    }
 
     def update(self) -> S:
         io = self.io
-        io.stage = "routing"
+        self._set_output("activity", "routing")
         pos = io.position.copy()
         goal = np.asarray(self.get_input("goal"), dtype=float)
         step = geometry.step_toward(pos[None, :], goal[None, :], io.step_length)[0]
@@ -331,6 +338,7 @@ class CommunicateRoute(SassBehaviour):
     OUTPUT_PORTS = {
         "conflict_set": Port(tuple, description="proposals of this robot's conflict set"),
         "others": Port(tuple, description="proposals of nearby robots outside the set"),
+        "routing": ports.ROUTING,
     }
 
     def initialise(self) -> None:
@@ -341,12 +349,12 @@ class CommunicateRoute(SassBehaviour):
         mine = self.get_input("proposal")
         reach = _reach(io.radius, io.step_length)
         if not self._posted:
-            io.post("route", mine, reach=reach)
+            self._offer(mine, reach)
             self._posted = True
             return S.RUNNING
         got = io.take("route")
         if got is None:
-            io.post("route", mine, reach=reach)
+            self._offer(mine, reach)
             return S.RUNNING
         known = tuple(sorted((v for _, v in got.items), key=lambda p: p[0].id))
         sets = io.shared(("conflict-sets", known), lambda: _conflict_sets(known))
@@ -369,6 +377,11 @@ class CommunicateRoute(SassBehaviour):
             ),
         )
         return S.SUCCESS
+
+    def _offer(self, proposal: tuple, reach: float) -> None:
+        """Post the proposal; while it is out the robot is no static obstacle to others."""
+        self.io.post("route", proposal, reach=reach)
+        self._set_output("routing", self.io.now())
 
 
 def _pairs(known: tuple) -> list[tuple[int, int]]:

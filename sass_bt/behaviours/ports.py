@@ -13,9 +13,31 @@ from typing import Any
 
 import py_trees
 from py_trees.ports import NoDataAvailable, PortsMixin
+from py_trees.ports import PortInformation as Port
 from py_trees.ports_utils import is_instance_of_type
 
 _STORAGE = py_trees.blackboard.Blackboard.storage
+
+# ------------------------------------------------------------------------ robot ports
+# What a robot's tree tells its world (and the trace): written through output ports like any
+# other data. A node's port of one of these names that the tree file leaves unbound is bound
+# to the robot's own key ``<robot namespace>/<port>`` (see :func:`robot_key`), so every node
+# of a tree reports to the same place without each file wiring it; a file may still remap it.
+
+ACTIVITY = Port(str, description="what the robot is doing (the trace's stage column)")
+ROUTING = Port(int, description="the control cycle in which the robot last offered a route")
+CRITICAL_LEVEL = Port(float, description="battery level at or below which the basic need is unmet")
+RECHARGING = Port(bool, description="the robot left its team to recharge")
+
+ROBOT_PORTS = frozenset({"activity", "routing", "critical_level", "recharging"})
+"""Port names that default to the robot's own key rather than a node-private one."""
+
+
+def robot_key(namespace: str, port: str) -> str:
+    """The key a robot port of a tree built under ``namespace`` reads or writes."""
+    return f"{namespace.rstrip('/')}/{port}"
+
+
 _IMMUTABLE = (int, float, str, bool, tuple, frozenset, type(None))
 
 

@@ -9,8 +9,9 @@ never a simulator.
 Four groups of calls, as a robot has them: **sense** (its own state, discs near it, the
 tasks it knows), **talk** (post on a topic, take what an exchange delivered), **plan** (call
 a planner of a kind), **act** (command a step, take a goal, draw power). State that the
-world needs back (stage, active need, routing status, the critical battery level) flows
-through the tree's output ports, not through this object.
+world needs back (what the robot is doing, its active need, the cycle it last offered a
+route, its critical battery level) flows through the tree's output ports (see
+:data:`sass_bt.behaviours.ports.ROBOT_PORTS`), not through this object.
 """
 
 from __future__ import annotations
@@ -64,6 +65,10 @@ class RobotProtocol(Protocol):
 
     def released_tasks(self) -> tuple[TaskInfo, ...]:
         """Tasks announced and not yet finished, most urgent first."""
+        ...
+
+    def now(self) -> int:
+        """The robot's control cycle (the simulator's tick): one perception per cycle."""
         ...
 
     def epoch(self) -> int:

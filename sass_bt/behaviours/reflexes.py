@@ -10,8 +10,11 @@ from py_trees import common
 from py_trees.ports import PortInformation as Port
 
 from ..planning.api import RouteAgent, RoutingPlan, RoutingRequest
+from . import ports
 from .base import S, SassBehaviour
 from .ports import FastPortsMixin
+
+_ACTIVITY = {"activity": ports.ACTIVITY}
 
 
 class MoveApart(SassBehaviour):
@@ -19,11 +22,11 @@ class MoveApart(SassBehaviour):
 
     DESCRIPTION = "Safety: steps away from the nearest robot in contact."
     INPUT_PORTS: dict[str, Port] = {}
-    OUTPUT_PORTS: dict[str, Port] = {}
+    OUTPUT_PORTS = _ACTIVITY
 
     def update(self) -> S:
         io = self.io
-        io.stage = "safety"
+        self._set_output("activity", "safety")
         gap, away = io.nearest_clearance()
         step = away * min(io.step_length, max(-gap, 0.0) + 1e-6)
         io.command((float(step[0]), float(step[1])))
@@ -36,7 +39,7 @@ class HoldPosition(SassBehaviour):
 
     DESCRIPTION = "Stands still and takes no task."
     INPUT_PORTS = {"stage": Port(str, default_value="hold", description="stage name for traces")}
-    OUTPUT_PORTS = {"task": Port(int, description="task id, cleared to 0")}
+    OUTPUT_PORTS = {"task": Port(int, description="task id, cleared to 0"), **_ACTIVITY}
 
     def initialise(self) -> None:
         # Leaving the team is a changed need: the others select again without this robot.
@@ -45,7 +48,7 @@ class HoldPosition(SassBehaviour):
 
     def update(self) -> S:
         io = self.io
-        io.stage = self.get_input("stage")
+        self._set_output("activity", self.get_input("stage"))
         io.command((0.0, 0.0))
         self._set_output("task", 0)
         io.sleep()
@@ -62,11 +65,11 @@ class ReleaseTask(SassBehaviour):
 
     DESCRIPTION = "Capability: gives up a task the robot cannot do and triggers reselection."
     INPUT_PORTS: dict[str, Port] = {}
-    OUTPUT_PORTS = {"task": Port(int, description="task id, cleared to 0")}
+    OUTPUT_PORTS = {"task": Port(int, description="task id, cleared to 0"), **_ACTIVITY}
 
     def update(self) -> S:
         io = self.io
-        io.stage = "capability"
+        self._set_output("activity", "capability")
         io.command((0.0, 0.0))
         io.set_assignment(0, None)
         self._set_output("task", 0)
@@ -79,10 +82,10 @@ class Idle(SassBehaviour):
 
     DESCRIPTION = "Reserved self-upgrade level: stands still."
     INPUT_PORTS: dict[str, Port] = {}
-    OUTPUT_PORTS: dict[str, Port] = {}
+    OUTPUT_PORTS = _ACTIVITY
 
     def update(self) -> S:
-        self.io.stage = "idle"
+        self._set_output("activity", "idle")
         self.io.command((0.0, 0.0))
         self.io.sleep()
         return S.SUCCESS
@@ -100,13 +103,13 @@ class PerformTask(SassBehaviour):
         "tasks": Port(tuple, description="released tasks"),
         "task": Port(int, default_value=0, description="this robot's task id"),
     }
-    OUTPUT_PORTS: dict[str, Port] = {}
+    OUTPUT_PORTS = _ACTIVITY
 
     def update(self) -> S:
         io = self.io
         mine = self.get_input("task")
         running = any(t.id == mine for t in self.get_input("tasks"))
-        io.stage = "task" if running else "idle"
+        self._set_output("activity", "task" if running else "idle")
         if not running:
             io.set_assignment(0, None)
         io.command((0.0, 0.0))
@@ -152,12 +155,21 @@ class Recharge(SassBehaviour):
         "battery": Port(float, description="battery level in percent"),
         "planner": Port(str, default_value="", description="routing planner id ('' = scenario's)"),
     }
-    OUTPUT_PORTS = {"task": Port(int, description="task id, cleared to 0")}
+    OUTPUT_PORTS = {
+        "task": Port(int, description="task id, cleared to 0"),
+        "recharging": ports.RECHARGING,
+        **_ACTIVITY,
+    }
+
+    def __init__(self, name: str, **kwargs: typing.Any) -> None:
+        super().__init__(name=name, **kwargs)
+        self._away = False
 
     def initialise(self) -> None:
         io = self.io
-        if not io.recharging:
-            io.recharging = True
+        if not self._away:
+            self._away = True
+            self._set_output("recharging", True)
             io.set_assignment(0, None)
             io.report("basic.recharge", key=io.id)
             io.request_replan(f"robot {io.id} left to recharge")
@@ -167,7 +179,7 @@ class Recharge(SassBehaviour):
         self._set_output("task", 0)
         chargers = io.chargers()
         if not chargers:
-            io.stage = "basic"
+            self._set_output("activity", "basic")
             io.command((0.0, 0.0))
             io.sleep()
             return S.RUNNING
@@ -175,11 +187,11 @@ class Recharge(SassBehaviour):
         x, y, r = min(chargers, key=lambda c: (c[0] - pos[0]) ** 2 + (c[1] - pos[1]) ** 2)
         gap = float(np.hypot(x - pos[0], y - pos[1]))
         if gap <= r:
-            io.stage = "charging"
+            self._set_output("activity", "charging")
             io.command((0.0, 0.0))
             io.charge()
             return S.RUNNING
-        io.stage = "to-charger"
+        self._set_output("activity", "to-charger")
         goal = (x + (pos[0] - x) * (r * 0.5) / gap, y + (pos[1] - y) * (r * 0.5) / gap)
         here = (float(pos[0]), float(pos[1]))
         agent = RouteAgent(
@@ -193,7 +205,8 @@ class Recharge(SassBehaviour):
 
     def terminate(self, new_status: S) -> None:
         io = self._io
-        if io is not None and io.recharging and new_status == S.INVALID:
-            io.recharging = False
+        if io is not None and self._away and new_status == S.INVALID:
+            self._away = False
+            self._set_output("recharging", False)
             io.report("basic.back", key=io.id)
             io.request_replan(f"robot {io.id} is back from charging")

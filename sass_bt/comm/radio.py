@@ -47,10 +47,6 @@ class Medium:
     def take(self, k: int, topic: str) -> Delivery | None:
         return self._inbox.pop((k, topic), None)
 
-    def posters(self, topic: str) -> list[int]:
-        """The robots that posted on ``topic`` in this deliberation round."""
-        return list(self._posts.get(topic, ()))
-
     def exchange(self) -> set[int]:
         """Run every posted exchange; return the robots that received something."""
         delivered: set[int] = set()

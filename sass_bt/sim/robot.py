@@ -1,37 +1,65 @@
-"""A robot's handle on the world: its sensors, its radio and its actuators.
+"""The simulator's side of :class:`~sass_bt.behaviours.protocol.RobotProtocol`.
 
-Behaviours get this object through ``tree.setup(robot=...)`` (the py_trees way to hand a
-node its hardware) and never touch the world or another robot directly.
+A robot's tree gets this object through ``tree.setup(robot=...)`` (the py_trees way to
+hand a node its hardware) and never touches the world or another robot directly. What
+the tree tells the world back it writes to its robot ports, which the simulator reads.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Hashable
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from ..behaviours.protocol import Delivery
+from ..comm.radio import Medium
 from ..negotiation import SortKey, law_keys
 from ..planning.api import Point, RobotInfo, TaskInfo
+from ..scenario.schema import Scenario
+from .metrics import Metrics
+from .world import World
 
-if TYPE_CHECKING:
-    from .simulation import Simulation
+
+class Host(Protocol):
+    """The simulator's services a robot handle uses (a :class:`~.simulation.Simulation`)."""
+
+    scenario: Scenario
+    world: World
+    medium: Medium
+    metrics: Metrics
+    epoch: int
+    task_rank: dict[int, int]
+    commands: np.ndarray
+    plan_of: dict[int, int]
+
+    def task_infos(self) -> tuple[TaskInfo, ...]: ...
+
+    def clearance(self, k: int) -> tuple[float, np.ndarray]: ...
+
+    def static_near(
+        self, points: tuple[Point, ...], reach: float, exclude: int = -1
+    ) -> tuple[tuple[float, float, float], ...]: ...
+
+    def wrecks(self) -> tuple[Point, ...]: ...
+
+    def bump_epoch(self, reason: str) -> None: ...
+
+    def call_planner(self, kind: str, request: Hashable, planner: str = "") -> Any: ...
+
+    def shared(self, key: Hashable, compute: Callable[[], Any]) -> Any: ...
 
 
 class RobotInterface:
     """Robot ``index`` (id ``index + 1``) as its own tree sees it."""
 
-    def __init__(self, sim: Simulation, index: int) -> None:
+    def __init__(self, sim: Host, index: int) -> None:
         self._sim = sim
         self.index = index
         self.id = index + 1
-        self.stage = "idle"
         self.wants_round = False
         self.asleep = False
         self.slept_epoch = -1
-        self.critical_battery = 0.0
-        self.recharging = False
 
     # -------------------------------------------------------------- perception
 
@@ -72,6 +100,10 @@ class RobotInterface:
     def released_tasks(self) -> tuple[TaskInfo, ...]:
         """Tasks announced and not yet finished, most urgent first."""
         return self._sim.task_infos()
+
+    def now(self) -> int:
+        """The simulator's tick: a robot perceives once per tick."""
+        return self._sim.world.tick
 
     def epoch(self) -> int:
         """Changes whenever the set of tasks or of live robots this robot knows changes."""

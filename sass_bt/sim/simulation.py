@@ -9,7 +9,7 @@ timers; record the trace.
 from __future__ import annotations
 
 import dataclasses
-import itertools
+import uuid
 from collections.abc import Callable, Hashable
 from pathlib import Path
 from typing import Any
@@ -18,6 +18,7 @@ import numpy as np
 import py_trees
 from scipy.spatial import cKDTree
 
+from ..behaviours.ports import robot_key
 from ..comm.radio import Medium
 from ..negotiation import task_ranks
 from ..planning import registry
@@ -29,7 +30,25 @@ from .robot import RobotInterface
 from .trace import Trace
 from .world import TaskStatus, World
 
-_SIM_IDS = itertools.count(1)
+
+class RobotTree(py_trees.trees.BehaviourTree):
+    """One robot's tree. A tick without visitors ticks the root alone: py_trees' own
+    ``tick`` walks every node after the tick for full visitors even when there are none."""
+
+    def tick(
+        self,
+        pre_tick_handler: Any = None,
+        post_tick_handler: Any = None,
+    ) -> None:
+        if self.visitors or self.pre_tick_handlers or self.post_tick_handlers:
+            super().tick(pre_tick_handler, post_tick_handler)
+            return
+        if pre_tick_handler is not None:
+            pre_tick_handler(self)
+        self.root.tick_once()
+        if post_tick_handler is not None:
+            post_tick_handler(self)
+        self.count += 1
 
 
 @dataclasses.dataclass
@@ -63,15 +82,21 @@ class Simulation:
         self._task_infos: tuple[TaskInfo, ...] = ()
         tree_path = resolve_path(str(tree or scenario.tree), scenario.path)
         self.tree_doc = load_tree_file(tree_path)
-        self.namespace = f"/sim_{next(_SIM_IDS)}"
+        # py_trees' blackboard is one per process: each run keeps its keys apart.
+        self.namespace = f"/sim_{uuid.uuid4().hex[:12]}"
         n = self.world.n
         self.robots = [RobotInterface(self, k) for k in range(n)]
-        self.trees: list[py_trees.behaviour.Behaviour] = []
+        self.behaviour_trees: list[RobotTree] = []
         for k, io in enumerate(self.robots):
-            root = build_tree(self.tree_doc, namespace=f"{self.namespace}/robot_{k + 1}")
-            for node in root.iterate():
-                node.setup(robot=io)
-            self.trees.append(root)
+            tree_ = RobotTree(build_tree(self.tree_doc, namespace=self._robot_ns(k)))
+            tree_.setup(robot=io)
+            self.behaviour_trees.append(tree_)
+        self.trees: list[py_trees.behaviour.Behaviour] = [t.root for t in self.behaviour_trees]
+        storage = py_trees.blackboard.Blackboard.storage
+        self._activity = [robot_key(self._robot_ns(k), "activity") for k in range(n)]
+        self._routing_key = [robot_key(self._robot_ns(k), "routing") for k in range(n)]
+        self._critical_key = [robot_key(self._robot_ns(k), "critical_level") for k in range(n)]
+        self._storage = storage
         self.commands = np.zeros((n, 2))
         self.noticed: dict[int, int] = {}
         self._kdtree: cKDTree | None = None
@@ -89,9 +114,17 @@ class Simulation:
             from ..trees.recorder import StatusRecorder
 
             self.recorder = StatusRecorder(self.trees)
+            for k, tree_ in enumerate(self.behaviour_trees):
+                tree_.visitors.append(self.recorder.visitor(k + 1, clock=self._clock))
         # Called with the simulation at the end of every tick (e.g. the replay's timeline).
         self.observers: list[Callable[[Simulation], None]] = []
         self._refresh_tasks()
+
+    def _robot_ns(self, k: int) -> str:
+        return f"{self.namespace}/robot_{k + 1}"
+
+    def _clock(self) -> int:
+        return self.world.tick
 
     # ------------------------------------------------------------------ services
 
@@ -200,13 +233,17 @@ class Simulation:
         goal_before = w.goal.copy()
         pending = [k for k in np.flatnonzero(w.alive).tolist() if self._awake(k)]
         rounds = self.scenario.negotiation.rounds_per_tick
-        for rnd in range(rounds):
+        storage = self._storage
+        for _ in range(rounds):
             for k in pending:
                 io = self.robots[k]
                 io.wants_round = False
                 io.asleep = False
-                _entry(self.trees[k], rnd).tick_once()
-            self._routing[self.medium.posters("route")] = True
+                self.behaviour_trees[k].tick()
+            # A robot that offered a route this tick is no static obstacle to the others.
+            for k in pending:
+                if storage.get(self._routing_key[k]) == w.tick:
+                    self._routing[k] = True
             delivered = self.medium.exchange()
             again = {k for k in pending if self.robots[k].wants_round}
             pending = sorted(k for k in delivered | again if w.alive[k])
@@ -218,12 +255,17 @@ class Simulation:
         if w.advance_tasks():
             # Its group stands by; the others carry on. Only a release or a loss reselects.
             self._refresh_tasks()
-        if self.recorder is not None:
-            self.recorder.snapshot(w.tick)
         for observe in self.observers:
             observe(self)
-        self.trace.record(w, [self.robots[k].stage if w.alive[k] else "dead" for k in range(w.n)])
+        self.trace.record(w, self.stages())
         w.tick += 1
+
+    def stages(self) -> list[str]:
+        """What each robot is doing, as its tree last said through its ``activity`` port."""
+        w, storage = self.world, self._storage
+        return [
+            storage.get(self._activity[k], "idle") if w.alive[k] else "dead" for k in range(w.n)
+        ]
 
     def wrecks(self) -> tuple[tuple[float, float], ...]:
         w = self.world
@@ -275,7 +317,7 @@ class Simulation:
         w = self.world
         if (
             io.slept_epoch != self.epoch
-            or w.battery[k] <= io.critical_battery
+            or w.battery[k] <= self._storage.get(self._critical_key[k], 0.0)
             or self._gap[k] < 0.0
         ):
             io.asleep = False
@@ -337,34 +379,21 @@ class Simulation:
         return RunResult(self.scenario, status, w.tick, summary, self.trace)
 
     def close(self) -> None:
-        """Drop this run's keys from py_trees' process-wide blackboard."""
-        storage = py_trees.blackboard.Blackboard.storage
+        """Drop this run's keys and blackboard clients from py_trees' process-wide blackboard.
+
+        Not ``Client.unregister(clear=True)``: py_trees 2.6 fails on the second client key
+        that a literal port registers (its metadata is already gone).
+        """
+        bb = py_trees.blackboard.Blackboard
         prefix = self.namespace + "/"
-        for key in [k for k in storage if k.startswith(prefix)]:
-            py_trees.blackboard.Blackboard.unset(key)
+        for key in [k for k in bb.storage if k.startswith(prefix)]:
+            bb.unset(key)
+        for key in [k for k in bb.metadata if k.startswith(prefix)]:
+            del bb.metadata[key]
         for root in self.trees:
             for node in root.iterate():
-                for client in getattr(node, "blackboards", []):
-                    py_trees.blackboard.Blackboard.clients.pop(client.id(), None)
-
-
-def _entry(root: py_trees.behaviour.Behaviour, rnd: int) -> py_trees.behaviour.Behaviour:
-    """Where a deliberation round resumes a robot's tree.
-
-    The first round of a tick ticks the root. A later round only continues the exchange
-    the robot waits on: when the root is a sequence without memory whose running child is
-    its last (perception and need assessment ran this tick already), it resumes that child.
-    """
-    if rnd == 0 or not isinstance(root, py_trees.composites.Sequence) or root.memory:
-        return root
-    child = root.current_child
-    if (
-        child is not None
-        and child is root.children[-1]
-        and child.status == py_trees.common.Status.RUNNING
-    ):
-        return child
-    return root
+                for client in node.blackboards:
+                    bb.clients.pop(client.id(), None)
 
 
 def run_scenario(

@@ -2,12 +2,29 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from .simulation import Simulation
+from ..comm.radio import Medium
+from ..scenario.schema import Scenario
+from .metrics import Metrics
+from .trace import Trace
+from .world import World
+
+
+class Run(Protocol):
+    """What a summary reads of a finished run (a :class:`~.simulation.Simulation`)."""
+
+    scenario: Scenario
+    world: World
+    medium: Medium
+    metrics: Metrics
+    trace: Trace
+    formation_records: list[tuple[int, int, float, float]]
+    formations: list[dict[str, Any]]
+    epoch_reasons: list[tuple[int, str]]
+    noticed: dict[int, int]
 
 
 def _stats(values: np.ndarray) -> dict[str, float]:
@@ -16,7 +33,7 @@ def _stats(values: np.ndarray) -> dict[str, float]:
     return {"max": float(values.max()), "min": float(values.min()), "mean": float(values.mean())}
 
 
-def summarise(sim: Simulation, status: str) -> dict[str, Any]:
+def summarise(sim: Run, status: str) -> dict[str, Any]:
     w = sim.world
     c = sim.metrics.counts
     led = w.ledger

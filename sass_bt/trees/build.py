@@ -17,6 +17,7 @@ from typing import Any
 import py_trees
 from py_trees.ports import CONST_PREFIX, DOT_REPLACEMENT, PortsMixin
 
+from ..behaviours.ports import ROBOT_PORTS, robot_key
 from .model import NodeSpec, TreeDocument, is_reference, node_types, reference_key
 
 TREE_PATH = "sass_tree_path"
@@ -97,15 +98,20 @@ def const_placeholder(value: Any) -> str:
     return CONST_PREFIX + text.replace(".", DOT_REPLACEMENT)
 
 
-def build_tree(doc: TreeDocument, *, namespace: str = "/") -> py_trees.behaviour.Behaviour:
-    """Instantiate the main tree with every key under ``namespace`` (e.g. ``/robot_3``).
+def build_tree(
+    doc: TreeDocument, *, namespace: str = "/", tree: str | None = None
+) -> py_trees.behaviour.Behaviour:
+    """Instantiate ``tree`` (default: the main tree) with every key under ``namespace``
+    (e.g. ``/robot_3``).
 
-    Every node gets its instance path as attribute :data:`TREE_PATH`.
+    Every node gets its instance path as attribute :data:`TREE_PATH`. A robot port
+    (:data:`~sass_bt.behaviours.ports.ROBOT_PORTS`) the file leaves unbound is bound to
+    the robot's own key under ``namespace``, where the world reads it.
     """
     from ..behaviours.lean import LEAN  # the lean twins of stock nodes, same statuses
 
     types = {name: LEAN.get(cls, cls) for name, cls in node_types().items()}
-    return _build(expand(doc, namespace=namespace), types)
+    return _build(expand(doc, namespace=namespace, tree=tree), types, namespace)
 
 
 @functools.cache
@@ -113,12 +119,12 @@ def _accepts(cls: type) -> frozenset[str]:
     return frozenset(inspect.signature(cls).parameters)
 
 
-def _build(inst: Instance, types: dict[str, type]) -> py_trees.behaviour.Behaviour:
+def _build(inst: Instance, types: dict[str, type], robot_ns: str) -> py_trees.behaviour.Behaviour:
     spec = inst.spec
     if spec.type == "SubTree":
-        return _build(inst.children[0], types)
+        return _build(inst.children[0], types, robot_ns)
     cls = types[spec.type]
-    children = [_build(c, types) for c in inst.children]
+    children = [_build(c, types, robot_ns) for c in inst.children]
     kwargs: dict[str, Any] = {"name": spec.name}
     params = dict(spec.params)
     if spec.type == "Parallel":
@@ -141,6 +147,9 @@ def _build(inst: Instance, types: dict[str, type]) -> py_trees.behaviour.Behavio
             port: const_placeholder(b.value) if isinstance(b, Const) else b
             for port, b in inst.bindings.items()
         }
+        for port in ROBOT_PORTS.difference(remaps):
+            if port in node.input_ports() or port in node.output_ports():
+                remaps[port] = robot_key(robot_ns, port)
         node.setup_ports(port_remappings=remaps, subtree_namespace=inst.namespace)
     bind_scope = getattr(node, "bind_scope", None)
     if bind_scope is not None:  # scripts of BT.CPP's built-ins

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import gzip
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -47,10 +47,13 @@ def node_paths(
 
 
 class StatusRecorder:
-    """Snapshots of node statuses of the robots' trees, one per simulation tick.
+    """Node statuses of the robots' trees over a run, stamped with the simulation tick.
 
     ``roots[k]`` is the tree of robot ``k + 1`` (as :attr:`Simulation.trees`); ``robots``
-    limits the recording to those robot ids.
+    limits the recording to those robot ids. Record either with :meth:`snapshot` after each
+    tick, or with a py_trees visitor per robot (:meth:`visitor`) that records after each
+    tick of that robot's tree (several per simulation tick when robots deliberate in rounds;
+    the last one of a tick is the status at its end).
     """
 
     def __init__(
@@ -73,14 +76,27 @@ class StatusRecorder:
 
     def snapshot(self, tick: int) -> None:
         """Record every status that changed since the last snapshot."""
-        index = _INDEX
         for rid, nodes, last in self._robots:
-            changes = self._changes[rid]
-            for i, node in enumerate(nodes):
-                s = index[node.status]
-                if s != last[i]:
-                    last[i] = s
-                    changes.append([tick, i, s])
+            self._record(rid, nodes, last, tick)
+
+    def _record(
+        self, rid: int, nodes: list[py_trees.behaviour.Behaviour], last: list[int], tick: int
+    ) -> None:
+        changes = self._changes[rid]
+        index = _INDEX
+        for i, node in enumerate(nodes):
+            s = index[node.status]
+            if s != last[i]:
+                last[i] = s
+                changes.append([tick, i, s])
+
+    def visitor(self, robot: int, *, clock: Callable[[], int]) -> py_trees.visitors.VisitorBase:
+        """A visitor for robot ``robot``'s :class:`py_trees.trees.BehaviourTree`: after each
+        tick of it, record what changed, stamped ``clock()`` (the simulation tick)."""
+        for rid, nodes, last in self._robots:
+            if rid == robot:
+                return _Visitor(self, rid, nodes, last, clock)
+        return py_trees.visitors.VisitorBase()  # a robot not recorded: nothing to do
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -97,6 +113,29 @@ class StatusRecorder:
         data = json.dumps(self.to_json(), separators=(",", ":")).encode()
         with gzip.open(path, "wb", compresslevel=6) as fh:
             fh.write(data)
+
+
+class _Visitor(py_trees.visitors.VisitorBase):
+    """Records one robot's statuses after each tick of its tree (py_trees calls ``run``
+    on every node after the tick, then ``finalise``)."""
+
+    def __init__(
+        self,
+        recorder: StatusRecorder,
+        rid: int,
+        nodes: list[py_trees.behaviour.Behaviour],
+        last: list[int],
+        clock: Callable[[], int],
+    ) -> None:
+        super().__init__(full=True)
+        self._recorder = recorder
+        self._rid = rid
+        self._nodes = nodes
+        self._last = last
+        self._clock = clock
+
+    def finalise(self) -> None:
+        self._recorder._record(self._rid, self._nodes, self._last, self._clock())
 
 
 def read_recording(path: str | Path) -> dict[str, Any]:
