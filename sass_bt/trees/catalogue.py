@@ -66,6 +66,8 @@ class NodeTypeDoc:
     params: tuple[ParamDoc, ...]
     module: str
     planner_kind: str | None = None
+    origin: str = ""
+    """For a plugin's node type: the distribution and entry point it comes from."""
 
     def port(self, name: str) -> PortDoc | None:
         for p in self.ports:
@@ -132,6 +134,7 @@ def describe(name: str, cls: Any) -> NodeTypeDoc:
         planner_kind=model.planner_kind(name, cls)
         if any(p.name == "planner" for p in ports)
         else None,
+        origin=model.plugin_nodes().origins.get(name, ""),
     )
 
 
@@ -163,6 +166,8 @@ def format_catalogue(entries: dict[str, NodeTypeDoc]) -> str:
     out: list[str] = []
     for doc in entries.values():
         out.append(f"{doc.name}  ({doc.kind})")
+        if doc.origin:
+            out.append(f"    from {doc.origin}")
         if doc.description:
             out.append(f"    {doc.description}")
         rows = [
@@ -192,4 +197,9 @@ def format_catalogue(entries: dict[str, NodeTypeDoc]) -> str:
         "    Runs the tree named by 'tree' in its own namespace; 'remap' binds its ports to "
         "keys or literals."
     )
+    problems = model.plugin_nodes().problems
+    if problems:
+        out.append("")
+        out.append(f"Broken node plugins (entry-point group {model.NODE_GROUP}):")
+        out += [f"    {name}: {problem}" for name, problem in problems.items()]
     return "\n".join(out) + "\n"

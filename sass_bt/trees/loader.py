@@ -35,6 +35,7 @@ from .model import (
     node_types,
     param_problem,
     planner_kind,
+    unknown_type_fix,
 )
 
 __all__ = [
@@ -469,7 +470,8 @@ class _Context:
                 (*where, "type"),
                 path,
                 f"unknown node type '{ntype}'",
-                suggest(ntype, [*self.types, "SubTree"], catalogue="sass nodes"),
+                unknown_type_fix(ntype)
+                or suggest(ntype, [*self.types, "SubTree"], catalogue="sass nodes"),
             )
         ports = raw.get("ports") or {}
         params = raw.get("params") or {}

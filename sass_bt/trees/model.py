@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import re
+from importlib import metadata
 from typing import Any
 
 import py_trees
@@ -132,16 +134,85 @@ PLANNER_KINDS: dict[str, str] = {
 # ------------------------------------------------------------------------------ node types
 
 
-def node_types() -> dict[str, type]:
-    """Every node type a tree may name: ports-enabled classes and py_trees control nodes."""
+NODE_GROUP = "sass_bt.nodes"
+"""Entry-point group of node types from installed distributions: ``Name = "module:Class"``."""
+
+
+def _own_node_types() -> dict[str, type]:
     from .. import behaviours
     from ..behaviours import builtins, local  # noqa: F401  (registers its node types)
 
     table: dict[str, type] = dict(behaviours.CONTROL_NODES) | builtins.NODES
     for tag, cls in py_trees.ports.get_ports_registry().items():
-        if cls.__module__.startswith("sass_bt") or tag not in table:
+        if cls.__module__.startswith("sass_bt"):
             table[tag] = cls
     return table
+
+
+@dataclasses.dataclass(frozen=True)
+class PluginNodes:
+    """Node types of installed distributions: the loaded ones and what is wrong with others."""
+
+    types: dict[str, type]
+    origins: dict[str, str]
+    """Per node type: ``distribution version (module:Class)``."""
+    problems: dict[str, str]
+
+
+@functools.cache
+def plugin_nodes() -> PluginNodes:
+    """Every entry point of :data:`NODE_GROUP`, imported once per process.
+
+    Only installed distributions register node types (a tree file names types, never
+    modules), as for planners. A plugin that does not import, is not a py_trees behaviour,
+    shadows a built-in or is registered twice is a problem of that name, not of the others.
+    """
+    own = _own_node_types()
+    found: dict[str, list[metadata.EntryPoint]] = {}
+    for ep in metadata.entry_points(group=NODE_GROUP):
+        found.setdefault(ep.name, []).append(ep)
+    types: dict[str, type] = {}
+    origins: dict[str, str] = {}
+    problems: dict[str, str] = {}
+    for name, eps in sorted(found.items()):
+        where = [
+            f"{ep.dist.name} {ep.dist.version} ({ep.value})" if ep.dist else ep.value for ep in eps
+        ]
+        if len(eps) > 1:
+            problems[name] = f"registered more than once: {'; '.join(where)}"
+            continue
+        if name in own or name == "SubTree":
+            problems[name] = f"{where[0]} shadows the built-in node type '{name}'"
+            continue
+        try:
+            cls = eps[0].load()
+        except Exception as exc:  # a broken plugin must not stop the others
+            problems[name] = f"{where[0]} does not import: {type(exc).__name__}: {exc}"
+            continue
+        if not (isinstance(cls, type) and issubclass(cls, py_trees.behaviour.Behaviour)):
+            problems[name] = f"{where[0]} is not a py_trees behaviour class"
+            continue
+        types[name] = cls
+        origins[name] = where[0]
+    return PluginNodes(types, origins, problems)
+
+
+def node_types() -> dict[str, type]:
+    """Every node type a tree may name: ours, py_trees' control nodes and plugins'."""
+    return _own_node_types() | plugin_nodes().types
+
+
+def unknown_type_fix(name: str) -> str | None:
+    """Why a node type is unknown, when we know better than a did-you-mean."""
+    problem = plugin_nodes().problems.get(name)
+    if problem:
+        return f"the node plugin '{name}' is broken: {problem}"
+    if ":" in name or "." in name:
+        return (
+            "a tree names node types, not modules: install a package that registers the "
+            f"class under the entry-point group '{NODE_GROUP}' (see docs/nodes.md)"
+        )
+    return None
 
 
 def is_ports_class(cls: Any) -> bool:
