@@ -15,9 +15,9 @@ from pathlib import Path
 import py_trees
 import pytest
 
-from sass_bt.behaviours import builtins
+from sass_bt.behaviours import builtins, expr
 from sass_bt.errors import TreeError
-from sass_bt.trees import build, expr, loader, xml
+from sass_bt.trees import build, loader
 
 bt = pytest.importorskip("behaviortreepy")
 S = py_trees.common.Status
@@ -126,7 +126,7 @@ def cpp_table(text: str, keys: list[str]) -> list[tuple[str, dict[str, int]]]:
 
 
 def py_table(path: Path, keys: list[str]) -> list[tuple[str, dict[str, int]]]:
-    doc = xml.import_xml(path)
+    doc = loader.import_xml(path)
     storage = py_trees.blackboard.Blackboard.storage
     storage.clear()
     root = build.build_tree(doc, namespace="/")
@@ -216,7 +216,7 @@ def _timed(body: str, tmp_path: Path) -> py_trees.behaviour.Behaviour:
     path = tmp_path / "t.xml"
     path.write_text(document(body, "n:=0"), encoding="utf-8")
     py_trees.blackboard.Blackboard.storage.clear()
-    return build.build_tree(xml.import_xml(path), namespace="/")
+    return build.build_tree(loader.import_xml(path), namespace="/")
 
 
 def test_timeout_fails_its_running_child_after_msec_of_robot_time(tmp_path: Path) -> None:
@@ -284,7 +284,7 @@ def test_same_name_ports_and_subtree_model_defaults_as_btcpp(tmp_path: Path) -> 
     text = document(body, "total:=0").replace("</root>", models + "</root>")
     path = tmp_path / "t.xml"
     path.write_text(text, encoding="utf-8")
-    doc = xml.import_xml(path)
+    doc = loader.import_xml(path)
     seq = doc.trees["Main"].children
     assert [(c.name, c.remap) for c in seq[1:]] == [
         ("add", {"total": "{total}", "step": 2}),

@@ -13,7 +13,7 @@ from py_trees.ports import PortsMixin
 
 from sass_bt.behaviours.ports import ROBOT_PORTS
 from sass_bt.cli.app import main
-from sass_bt.trees import build_tree, catalogue, load_tree_file, xml
+from sass_bt.trees import build_tree, catalogue, load_tree_file, loader, xml
 from sass_bt.trees.model import NodeSpec, TreeDocument
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -91,7 +91,7 @@ def test_round_trip_builds_the_same_tree(path: Path, dialect: str, tmp_path: Pat
     doc = load_tree_file(path)
     out = tmp_path / "tree.xml"
     out.write_text(xml.export_xml(doc, dialect=dialect), encoding="utf-8")
-    back = xml.import_xml(out)
+    back = loader.import_xml(out)
     same_document(doc, back)
     assert canonical(build_tree(back)) == canonical(build_tree(doc))
 
@@ -235,7 +235,7 @@ GROOT = """<?xml version="1.0" encoding="UTF-8"?>
 def test_import_reads_groot_style_xml(tmp_path: Path) -> None:
     path = tmp_path / "groot.xml"
     path.write_text(GROOT, encoding="utf-8")
-    doc = xml.import_xml(path)
+    doc = loader.import_xml(path)
     main_root = doc.trees["Main"]
     assert (main_root.type, main_root.params) == ("Selector", {"memory": False})
     there, keep = main_root.children
@@ -261,7 +261,7 @@ def test_import_errors_name_the_xml_line(tmp_path: Path) -> None:
         GROOT.replace('tolerance="0.5"', 'tolerance="close"').replace("<Idle ", "<SetBlackboard "),
         encoding="utf-8",
     )
-    errors = xml.check_xml_file(path)[1]
+    errors = loader.check_xml_file(path)[1]
     assert [(e.line, e.place) for e in errors] == [
         (5, "Main/root/there"),
         (15, "Go/go/anyway/rest"),

@@ -24,8 +24,18 @@ from typing import Any
 import py_trees
 from py_trees import common
 
-from ..trees import expr
-from ..trees.model import POST_CONDITIONS, PRE_CONDITIONS, REFUSED, SWITCH_SIZES
+from . import expr
+
+# Pre/post-condition attributes of BT.CPP and the ones py_trees cannot mean.
+PRE_CONDITIONS = ("_failureIf", "_successIf", "_skipIf", "_while")
+POST_CONDITIONS = ("_onSuccess", "_onFailure", "_onHalted", "_post")
+REFUSED = {
+    "_skipIf": "py_trees has no SKIPPED status (a skipped node is neither success nor failure "
+    "to its parent)",
+    "_while": "py_trees has no SKIPPED status, which '_while' returns when its condition is false",
+}
+"""Pre-conditions without a py_trees meaning, and why."""
+SWITCH_SIZES = range(2, 7)
 
 S = common.Status
 _STORAGE = py_trees.blackboard.Blackboard.storage

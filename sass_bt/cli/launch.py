@@ -37,7 +37,7 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 def _load(args: argparse.Namespace) -> Any:
     from ..scenario.schema import load_scenario
-    from .app import _planner_overrides
+    from .common import _planner_overrides
 
     return load_scenario(
         args.scenario, law=args.law, seed=args.seed, planners=_planner_overrides(args.planner)
@@ -62,7 +62,7 @@ def _run_id(value: str) -> str:
 
 def cmd_world(args: argparse.Namespace) -> int:
     from ..runtime.world import WorldNode
-    from .app import format_summary
+    from .common import format_summary
 
     _logging(args)
     scenario = _load(args)
@@ -135,7 +135,7 @@ def write_outputs(
 def run_zenoh(args: argparse.Namespace) -> int:
     """``sass run --runtime zenoh``: the world here, one robot process each, on loopback."""
     from ..runtime.launcher import Options, run_distributed
-    from .app import format_summary
+    from .common import format_summary
 
     logging.basicConfig(level=logging.WARNING, format="%(name)s: %(message)s")
     scenario = _load(args)

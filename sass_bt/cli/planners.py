@@ -293,7 +293,7 @@ def comparison_json(result: Comparison) -> dict[str, Any]:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from .app import _planner_overrides
+    from .common import _planner_overrides
 
     def note(text: str) -> None:
         print(f"sass compare: {text}", file=sys.stderr, flush=True)

@@ -81,7 +81,7 @@ def register(subparsers: Any) -> None:
 def load_any(path: str) -> model.TreeDocument:
     """A YAML tree file, or BT.CPP XML by its ``.xml`` suffix."""
     if Path(path).suffix.lower() == ".xml":
-        return xml.import_xml(path)
+        return loader.import_xml(path)
     return loader.load_tree_file(path)
 
 
@@ -106,7 +106,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     bad = 0
     for path in args.files:
         if Path(path).suffix.lower() == ".xml":
-            _, errors = xml.check_xml_file(path)
+            _, errors = loader.check_xml_file(path)
         else:
             _, errors = loader.check_tree_file(path)
         for err in errors:
@@ -126,7 +126,7 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 
 def cmd_import(args: argparse.Namespace) -> int:
-    doc = xml.import_xml(args.file)
+    doc = loader.import_xml(args.file)
     _emit(writer.dump_yaml(doc, header=f"Imported from {Path(args.file).name}."), args.output)
     return 0
 

@@ -22,12 +22,12 @@ import numpy as np
 import py_trees
 from scipy.spatial import cKDTree
 
+from ..behaviours.ports import robot_key
 from ..behaviours.protocol import Delivery, Disc
 from ..negotiation import SortKey, law_keys
 from ..planning import registry
 from ..planning.api import Point, RobotInfo, TaskInfo
 from ..scenario.schema import Scenario, resolve_path
-from ..sim.simulation import _entry
 from ..trees import build_tree, load_tree_file
 from . import codec, keys
 from .bus import LOOPBACK, Bus
@@ -48,12 +48,12 @@ class NetworkRobot:
         self.scenario = scenario
         self.index = robot_id - 1
         self.id = robot_id
-        self.stage = "idle"
         self.wants_round = False
         self.asleep = False
         self.slept_epoch = -1
-        self.critical_battery = 0.0
-        self.recharging = False
+        # The robot ports its tree writes (activity, routing, critical_level): see
+        # sass_bt.behaviours.ports.ROBOT_PORTS; set by RobotNode once the tree is built.
+        self.namespace = ""
         self._rng = rng
         self._planners = {
             kind: registry.create(kind, name, scenario.planner_params.get(kind))
@@ -81,6 +81,14 @@ class NetworkRobot:
             self._cache.clear()
             self.inbox.clear()
 
+    def port(self, name: str, default: Any = None) -> Any:
+        """What this robot's tree last wrote on one of its robot ports."""
+        return py_trees.blackboard.Blackboard.storage.get(robot_key(self.namespace, name), default)
+
+    def now(self) -> int:
+        """The world's tick: a robot perceives once per tick."""
+        return int(self.view.get("tick", -1))
+
     def clear_round(self) -> None:
         """Forget what this round's command message carries."""
         self.posts: dict[str, tuple[Any, float | None]] = {}
@@ -92,7 +100,7 @@ class NetworkRobot:
             return True
         if (
             self.slept_epoch != self.epoch()
-            or self.battery <= self.critical_battery
+            or self.battery <= self.port("critical_level", 0.0)
             or float(self.view["gap"][self.index]) < 0.0
         ):
             self.asleep = False
@@ -283,6 +291,7 @@ class RobotNode:
         self.io = NetworkRobot(scenario, robot_id, rng=np.random.default_rng(seeds[1]))
         tree_path = resolve_path(str(tree or scenario.tree), scenario.path)
         self.root = build_tree(load_tree_file(tree_path), namespace=f"/{run}/robot_{robot_id}")
+        self.io.namespace = f"/{run}/robot_{robot_id}"
         for node in self.root.iterate():
             node.setup(robot=self.io)
         self.recorder = None
@@ -391,6 +400,7 @@ class RobotNode:
         view = msg["world"]
         tick, rnd = msg["tick"], msg["round"]
         view["epoch"] = msg["epoch"]
+        view["tick"] = tick
         new_tick = tick != self.tick
         if new_tick and self.recorder is not None and self.tick >= 0 and self.state == "alive":
             self.recorder.snapshot(self.tick)
@@ -421,12 +431,13 @@ class RobotNode:
         if (rnd == 0 and io.awake()) or (rnd > 0 and self.id in pending):
             io.wants_round = False
             io.asleep = False
-            _entry(self.root, rnd).tick_once()
+            self.root.tick_once()
             ticked = True
         elif rnd > 0:
             return
         act = io.act
-        act["stage"] = io.stage
+        act["stage"] = io.port("activity", "idle")
+        act["routing"] = io.port("routing") == tick
         act["wants_round"] = io.wants_round
         act["posts"] = sorted([topic, reach] for topic, (_, reach) in io.posts.items())
         self.bus.publish(

@@ -49,6 +49,8 @@ class WorldNode:
         self.run_id = keys.check_run_id(run)
         self.scenario = scenario
         self.sim = Simulation(scenario, tree=tree)
+        # What each robot's tree last said on its activity port (the trace's stage column).
+        self.stage = ["idle"] * self.sim.world.n
         self.round_timeout = round_timeout
         self.record_tree = record_tree
         self.recordings: dict[str, Any] = {}
@@ -175,7 +177,10 @@ class WorldNode:
                 [k + 1 for k in ticked],
                 {t: sorted(p) for t, p in posts.items()},
             )
-            sim._routing[sorted(posts.get("route", {}))] = True
+            # A robot that offered a route this tick is no static obstacle to the others.
+            for k in ticked:
+                if replies[k]["act"].get("routing"):
+                    sim._routing[k] = True
             delivered = self._exchange(rnd, posts) if posts else set()
             self.latencies.append(time.perf_counter() - started)
             again = {k for k in ticked if replies[k]["act"].get("wants_round")}
@@ -187,7 +192,7 @@ class WorldNode:
         sim._record_formations(goal_before)
         if w.advance_tasks():
             sim._refresh_tasks()
-        sim.trace.record(w, [sim.robots[k].stage if w.alive[k] else "dead" for k in range(w.n)])
+        sim.trace.record(w, [self.stage[k] if w.alive[k] else "dead" for k in range(w.n)])
         w.tick += 1
 
     def _publish_tick(self, rnd: int, pending: list[int]) -> None:
@@ -219,7 +224,7 @@ class WorldNode:
         sim = self.sim
         io = sim.robots[k]
         if isinstance(act.get("stage"), str):
-            io.stage = act["stage"]
+            self.stage[k] = act["stage"]
         step = act.get("step")
         if step is not None:
             io.command((float(step[0]), float(step[1])))
@@ -366,7 +371,7 @@ class WorldNode:
             w.alive[k] = True
             w.died_at[k] = -1
             sim.noticed.pop(k, None)
-            sim.robots[k].stage = "idle"
+            self.stage[k] = "idle"
             log.info("robot %d re-joined at tick %d (pid %d)", rid, w.tick, pid)
             self.rejoined.append((int(w.tick), rid))
             sim.bump_epoch(f"robot {rid} re-joined")

@@ -18,6 +18,7 @@ from py_trees.ports import PortInformation
 from ..behaviours.needs import LEVELS
 from ..errors import SassError, TreeError, did_you_mean
 from ..yamlio import Located, line_of, load_yaml
+from . import xml
 from .build import build_tree, expand, tree_path
 from .model import (
     CONTROL_PARAMS,
@@ -122,8 +123,6 @@ def check_tree_file(
 ) -> tuple[TreeDocument | None, list[TreeError]]:
     """Parse and validate a tree file; return the document (if valid) and every error."""
     if Path(path).suffix.lower() == ".xml" and not _including:  # BehaviorTree.CPP XML
-        from .xml import check_xml_file
-
         return check_xml_file(path)
     try:
         data, lines = load_yaml(path)
@@ -844,3 +843,34 @@ def _place_at_line(text: str, line: int) -> str | None:
             k += 2
             continue
         return place
+
+
+def import_xml(path: str | Path) -> TreeDocument:
+    """Read BehaviorTree.CPP XML (either dialect) into a validated tree document."""
+    doc, errors = check_xml_file(path)
+    if errors:
+        raise errors[0]
+    assert doc is not None
+    return doc
+
+
+def check_xml_file(path: str | Path) -> tuple[TreeDocument | None, list[TreeError]]:
+    """Like :func:`check_tree_file`, for a BehaviorTree.CPP XML file."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        return None, [TreeError("file not found", file=str(path), fix="check the path")]
+    except OSError as exc:
+        return None, [TreeError(f"cannot read file: {exc.strerror}", file=str(path))]
+    except UnicodeDecodeError:
+        return None, [TreeError("not a UTF-8 text file", file=str(path), fix="give an XML file")]
+    try:
+        data, lines = xml.xml_to_data(text, path=str(path))
+    except TreeError as exc:
+        return None, [exc]
+    doc, errors = check_tree_document(data, lines=lines, path=str(path))
+    for err in errors:
+        for tag in xml.BTCPP_BUILTINS:
+            if err.problem == f"unknown node type '{tag}'":
+                err.fix = f"BT.CPP's {tag} has no equivalent in sass-bt; see 'sass nodes'"
+    return doc, errors

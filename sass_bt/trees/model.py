@@ -11,6 +11,8 @@ from typing import Any
 import py_trees
 from py_trees.ports import PortsMixin
 
+from ..behaviours.builtins import POST_CONDITIONS, PRE_CONDITIONS, REFUSED, SWITCH_SIZES
+
 FORMAT_VERSION = 1
 DIRECTIONS = ("in", "out", "inout")
 REFERENCE = re.compile(r"^\{([A-Za-z_][A-Za-z0-9_/]*)\}$")
@@ -35,15 +37,6 @@ PARALLEL_POLICIES = ("SuccessOnAll", "SuccessOnOne")
 
 # BT.CPP's built-ins (sass_bt/behaviours/builtins.py): their parameters and what is refused.
 STATUSES = ("SUCCESS", "FAILURE", "RUNNING")
-PRE_CONDITIONS = ("_failureIf", "_successIf", "_skipIf", "_while")
-POST_CONDITIONS = ("_onSuccess", "_onFailure", "_onHalted", "_post")
-REFUSED = {
-    "_skipIf": "py_trees has no SKIPPED status (a skipped node is neither success nor failure "
-    "to its parent)",
-    "_while": "py_trees has no SKIPPED status, which '_while' returns when its condition is false",
-}
-"""Pre-conditions without a py_trees meaning, and why."""
-SWITCH_SIZES = range(2, 7)
 SCRIPT_PARAMS = ("code", "if", *PRE_CONDITIONS, *POST_CONDITIONS)
 CONDITION_PARAMS = ("if", "_failureIf", "_successIf", "_skipIf", "_while")
 
@@ -73,7 +66,7 @@ REQUIRED_PARAMS |= {
 
 def param_problem(node_type: str, key: str, value: Any) -> str | None:
     """What is wrong with a built-in's parameter value (scripts parse), checked at load."""
-    from . import expr
+    from ..behaviours import expr
 
     if node_type == "PrePostConditions" and key in REFUSED:
         return f"'{key}' is not supported: {REFUSED[key]}"
@@ -109,7 +102,7 @@ def children_problem(node_type: str, count: int) -> str | None:
 
 def script_keys(params: dict[str, Any]) -> set[str]:
     """The blackboard keys a built-in's scripts and ``variable`` read or write."""
-    from . import expr
+    from ..behaviours import expr
 
     keys: set[str] = set()
     for key, value in params.items():

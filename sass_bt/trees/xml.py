@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable
-from pathlib import Path
 from typing import Any
 from xml.parsers import expat
 
@@ -27,7 +26,7 @@ import yaml
 
 from ..errors import TreeError
 from ..yamlio import Located
-from . import catalogue, loader
+from . import catalogue
 from .model import (
     CONTROL_PARAMS,
     FORMAT_VERSION,
@@ -46,7 +45,7 @@ from .model import (
 DIALECTS = ("btcpp", "py_trees")
 BTCPP_FORMAT = "4"
 
-_BTCPP_BUILTINS = {
+BTCPP_BUILTINS = {
     "IfThenElse",
     "ManualSelector",
     "ParallelAll",
@@ -352,37 +351,6 @@ def _parse(text: str, path: str) -> tuple[_X, str]:
             fix='write <root BTCPP_format="4" main_tree_to_execute="...">',
         )
     return top[0], head[0]
-
-
-def import_xml(path: str | Path) -> TreeDocument:
-    """Read BehaviorTree.CPP XML (either dialect) into a validated tree document."""
-    doc, errors = check_xml_file(path)
-    if errors:
-        raise errors[0]
-    assert doc is not None
-    return doc
-
-
-def check_xml_file(path: str | Path) -> tuple[TreeDocument | None, list[TreeError]]:
-    """Like :func:`loader.check_tree_file`, for a BehaviorTree.CPP XML file."""
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        return None, [TreeError("file not found", file=str(path), fix="check the path")]
-    except OSError as exc:
-        return None, [TreeError(f"cannot read file: {exc.strerror}", file=str(path))]
-    except UnicodeDecodeError:
-        return None, [TreeError("not a UTF-8 text file", file=str(path), fix="give an XML file")]
-    try:
-        data, lines = xml_to_data(text, path=str(path))
-    except TreeError as exc:
-        return None, [exc]
-    doc, errors = loader.check_tree_document(data, lines=lines, path=str(path))
-    for err in errors:
-        for tag in _BTCPP_BUILTINS:
-            if err.problem == f"unknown node type '{tag}'":
-                err.fix = f"BT.CPP's {tag} has no equivalent in sass-bt; see 'sass nodes'"
-    return doc, errors
 
 
 def xml_to_data(text: str, *, path: str) -> tuple[dict[str, Any], Located]:
