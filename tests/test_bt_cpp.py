@@ -144,7 +144,7 @@ def run_py(
     py_trees.blackboard.Blackboard.storage.clear()
     for key, value in (seed or {}).items():
         py_trees.blackboard.Blackboard.storage[f"/{key}"] = value
-    root = build._build(build.expand(doc), types)
+    root = build._build(build.expand(doc), types, "/")
     for _ in range(ticks):
         root.tick_once()
     return Run(visited, root.status.name)
@@ -172,7 +172,7 @@ def test_shipped_tree_round_trips_through_btcpp_xml(path: Path, tmp_path: Path) 
     doc = loader.load_tree_file(path)
     out = tmp_path / "tree.xml"
     out.write_text(xml.export_xml(doc), encoding="utf-8")
-    back = xml.import_xml(out)
+    back = loader.import_xml(out)
     assert xml.export_xml(back) == xml.export_xml(doc)
     # and BT.CPP reads what we wrote (ports stripped: see the module docstring)
     run_cpp(strip_ports(xml.export_xml(cpp_copy(back))), conditions_fail=False)
@@ -185,7 +185,7 @@ def test_shipped_tree_round_trips_through_btcpp_xml(path: Path, tmp_path: Path) 
 def test_btcpp_style_tree_parses_in_btcpp_and_here(path: Path) -> None:
     text = path.read_text(encoding="utf-8")
     cpp = run_cpp(strip_ports(text), conditions_fail=False, ticks=2)
-    doc = xml.import_xml(path)  # validated like YAML
+    doc = loader.import_xml(path)  # validated like YAML
     assert doc.main
     ours = run_py(cpp_copy(doc), conditions_fail=False, ticks=2)
     assert cpp.visited == ours.visited
