@@ -1,7 +1,12 @@
-"""Benchmarks (not tests): fleet ticks per second, seconds per mission, peak memory, scaling.
+"""Benchmarks (not tests): seconds per mission, ticks per second, cost per robot-tick, memory.
 
 Run: ``make bench`` or ``.venv/bin/python benchmarks/bench.py [--quick]``. Each mission runs
-in a fresh process so that its peak memory (max RSS) is its own.
+in a fresh process so that its peak memory (max RSS) and CPU time are its own. Per mission:
+ticks, CPU and wall seconds of the run, fleet ticks/s, robot-ticks/s, µs per robot-tick
+against two references measured in the same run (a bare stock py_trees tree of the same
+shape as a robot's tree, ticked alone; and the whole-fleet numpy lower bound of one routing
+tick), peak memory. Then the scaling curve: N = 20 … 5000 at the density of R1000+T50, the
+CPU cost of a routing tick, the fitted exponent, saved as ``benchmarks/scaling.png``.
 """
 
 from __future__ import annotations
@@ -11,6 +16,7 @@ import json
 import resource
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -21,6 +27,16 @@ MISSIONS = [
     ("R100+T5", "scenarios/bench/r100-t5.yaml"),
     ("R1000+T50", "scenarios/bench/r1000-t50.yaml"),
 ]
+SCALING = (20, 50, 100, 200, 500, 1000, 2000, 5000)
+RELEASE = 5
+"""Tick at which the scaling scenarios release their tasks."""
+
+
+def _cpu() -> float:
+    return time.process_time()
+
+
+# ----------------------------------------------------------------------------- missions
 
 
 def _count_tree_ticks(counter: dict[str, float]) -> Any:
@@ -53,16 +69,13 @@ def _count_tree_ticks(counter: dict[str, float]) -> Any:
 
 def _mission(path: str, max_ticks: int | None = None) -> dict:
     """Child process: run one scenario (or its first ``max_ticks``), time it, count ticks."""
-
     from sass_bt.scenario.schema import load_scenario
     from sass_bt.sim.simulation import Simulation
 
-    counter = {"n": 0, "s": 0.0}
-    t0 = time.perf_counter()
+    c0, t0 = _cpu(), time.perf_counter()
     sim = Simulation(load_scenario(ROOT / path))
-    build = time.perf_counter() - t0
-    _count_tree_ticks(counter)
-    t1 = time.perf_counter()
+    build_cpu = _cpu() - c0
+    c1, t1 = _cpu(), time.perf_counter()
     if max_ticks is not None:
         while sim.world.tick < max_ticks and not sim.world.mission_done():
             sim.step()
@@ -70,27 +83,32 @@ def _mission(path: str, max_ticks: int | None = None) -> dict:
         s: dict = {"status": status, "ticks": sim.world.tick}
     else:
         s = sim.run().summary
-    run = time.perf_counter() - t1
+    cpu, wall = _cpu() - c1, time.perf_counter() - t1
+    n = sim.world.n
     return {
-        "robots": sim.world.n,
+        "robots": n,
         "status": s["status"],
         "ticks": s["ticks"],
-        "build_s": build,
-        "run_s": run,
-        "fleet_ticks_per_s": s["ticks"] / run,
-        "robot_ticks_per_s": s["ticks"] * sim.world.n / run,
-        "tree_ticks": counter["n"],
-        "us_per_tree_tick": 1e6 * counter["s"] / max(counter["n"], 1),
+        "build_cpu_s": build_cpu,
+        "build_wall_s": t1 - t0,
+        "cpu_s": cpu,
+        "wall_s": wall,
+        "fleet_ticks_per_s": s["ticks"] / cpu,
+        "robot_ticks_per_s": s["ticks"] * n / cpu,
+        "us_per_robot_tick": 1e6 * cpu / max(s["ticks"] * n, 1),
         "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
     }
 
 
-def bare_tree_comparison(repeats: int = 20000) -> dict:
-    """Our routing tick against a bare py_trees tree of the same shape.
+# ----------------------------------------------------------------------------- references
 
-    The bare tree mirrors trees/sass.yaml node for node with plain py_trees behaviours whose
-    statuses follow one routing tick (every leaf does nothing); ours is measured on a real
-    robot mid-route, re-ticked in its deliberation rounds as the simulator does.
+
+def bare_tree_comparison(repeats: int = 5000) -> dict:
+    """One deliberation round of a robot's tree against a bare py_trees tree of its shape.
+
+    The bare tree mirrors trees/sass.yaml node for node with stock py_trees composites and
+    plain behaviours whose statuses follow one routing tick (every leaf does nothing); ours is
+    measured on the real robots of R20+T3 mid-route, as the simulator ticks them.
     """
     import py_trees
     from py_trees.behaviours import Failure, Running, Success
@@ -129,10 +147,10 @@ def bare_tree_comparison(repeats: int = 20000) -> dict:
         return statuses.get(spec.name, Success)(name=spec.name)
 
     root = bare(doc.trees[doc.main], doc.trees)
-    t0 = time.perf_counter()
+    c0 = _cpu()
     for _ in range(repeats):
         root.tick_once()
-    bare_us = 1e6 * (time.perf_counter() - t0) / repeats
+    bare_us = 1e6 * (_cpu() - c0) / repeats
 
     sim = Simulation(load_scenario(ROOT / "scenarios" / "static.yaml"))
     while sim.world.tick < 70:
@@ -146,10 +164,133 @@ def bare_tree_comparison(repeats: int = 20000) -> dict:
     robot_ticks = 30 * sim.world.n
     return {
         "bare_us_per_tick": bare_us,
-        "ours_us_per_tree_tick": 1e6 * counter["s"] / counter["n"],
+        "ours_us_per_round": 1e6 * counter["s"] / counter["n"],
         "ours_us_per_robot_tick": 1e6 * counter["s"] / robot_ticks,
         "rounds_per_robot_tick": counter["n"] / robot_ticks,
     }
+
+
+def numpy_lower_bound(n: int = 1000, repeats: int = 20) -> float:
+    """µs per robot of one routing tick done for the whole fleet at once in numpy/scipy.
+
+    Straight steps, k-d candidate pairs and swept distances, conflict components, a priority
+    order, the safety guard and the energy books: the work a tick must do at the least.
+    """
+    import numpy as np
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    from sass_bt import geometry
+
+    rng = np.random.default_rng(1)
+    side = float(np.sqrt(n * 3937.0))
+    pos = rng.uniform(0.0, side, (n, 2))
+    goal = rng.uniform(0.0, side, (n, 2))
+    radius = np.full(n, 10.0)
+    battery = rng.normal(90.0, 10.0, n)
+    c0 = _cpu()
+    for _ in range(repeats):
+        step = geometry.step_toward(pos, goal, 10.0)
+        pairs = geometry.potential_conflicts(pos, step, radius, margin=1e-6)
+        graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+        _, labels = connected_components(graph, directed=False)
+        order = np.lexsort((np.arange(n), battery, labels))
+        safe, _held = geometry.resolve_safety(pos[order], step[order], radius[order])
+        moved = np.hypot(*safe.T)
+        battery = battery - 0.1 * moved / 10.0 - 0.04
+    return 1e6 * (_cpu() - c0) / (repeats * n)
+
+
+# ----------------------------------------------------------------------------- scaling
+
+
+def scaling_scenario(n: int) -> dict:
+    """A mission of ``n`` robots and ``n / 20`` tasks at the density of R1000+T50."""
+    scale = (n / 1000.0) ** 0.5
+    width, height = 4500.0 * scale, 3000.0 * scale
+    cols = max(round(9 * scale), 1)
+    tasks = []
+    n_tasks = max(n // 20, 1)
+    for k in range(n_tasks):
+        row, col = divmod(k, cols)
+        tasks.append(
+            {
+                "id": k + 1,
+                "center": [0.4 * width + (0.55 * width) * (col + 0.5) / cols, 300 + 480 * row],
+                "radius": 80,
+                "duration": 50,
+                "release": {"tick": RELEASE},
+            }
+        )
+    return {
+        "name": f"scaling-r{n}",
+        "description": f"Scaling: {n} robots at the density of R1000+T50.",
+        "seed": 1,
+        "tick_limit": 3000,
+        "law": "T+Low_E",
+        "world": {"width": width, "height": max(height, 480.0 * (n_tasks // cols + 1))},
+        "robots": {
+            "count": n,
+            "radius": 10,
+            "step": 10,
+            "comm_range": 2.0 * max(width, height),
+            "battery": {"distribution": "normal", "mean": 90, "std": 10},
+            "layout": {"random": {"x": [20, 0.3 * width], "y": [20, height - 20], "spacing": 30}},
+        },
+        "tasks": tasks,
+    }
+
+
+def _scaling_point(n: int, ticks: int) -> dict:
+    """Child process: per-tick CPU of the first ``ticks`` ticks after the release."""
+    import yaml
+
+    from sass_bt.scenario.schema import load_scenario
+    from sass_bt.sim.simulation import Simulation
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / f"r{n}.yaml"
+        path.write_text(yaml.safe_dump(scaling_scenario(n)), encoding="utf-8")
+        c0 = _cpu()
+        sim = Simulation(load_scenario(path))
+        build = _cpu() - c0
+    per_tick = []
+    while sim.world.tick < RELEASE + 1 + ticks and not sim.world.mission_done():
+        c = _cpu()
+        sim.step()
+        per_tick.append(_cpu() - c)
+    after = per_tick[RELEASE + 1 :]
+    return {
+        "robots": n,
+        "build_cpu_s": build,
+        "release_tick_s": per_tick[RELEASE] if len(per_tick) > RELEASE else float("nan"),
+        "routing_tick_s": sorted(after)[len(after) // 2] if after else float("nan"),
+        "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+    }
+
+
+def plot_scaling(points: list[dict], out: Path) -> float:
+    """Log-log per-tick cost against N with its fitted power law; returns the exponent."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    n = np.array([p["robots"] for p in points], dtype=float)
+    cost = np.array([p["routing_tick_s"] for p in points], dtype=float)
+    slope, intercept = np.polyfit(np.log(n), np.log(cost), 1)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.loglog(n, cost, "o-", label="routing tick (CPU s)")
+    ax.loglog(n, np.exp(intercept) * n**slope, "--", label=f"fit: N^{slope:.2f}")
+    ax.set_xlabel("robots N (density of R1000+T50)")
+    ax.set_ylabel("CPU seconds per tick")
+    ax.set_title("sass-bt: cost of a routing tick")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return float(slope)
 
 
 def render_benchmark() -> dict | None:
@@ -166,10 +307,23 @@ def render_benchmark() -> dict | None:
     return {"nodes": 1000, "svg_s": time.perf_counter() - t0, "bytes": len(out or "")}
 
 
+# ----------------------------------------------------------------------------- main
+
+
+def _child(args: list[str]) -> dict:
+    out = subprocess.run(
+        [sys.executable, __file__, *args], capture_output=True, text=True, cwd=ROOT, check=False
+    )
+    if out.returncode != 0:
+        raise RuntimeError(out.stderr[-2000:])
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--quick", action="store_true", help="skip R1000+T50")
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="skip R1000+T50 and N > 1000")
     ap.add_argument("--child", help=argparse.SUPPRESS)
+    ap.add_argument("--scale-child", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--max-ticks", type=int, help=argparse.SUPPRESS)
     ap.add_argument(
         "--r1000-ticks",
@@ -177,50 +331,77 @@ def main() -> int:
         default=None,
         help="run only the first N ticks of R1000+T50 (default: the whole mission)",
     )
+    ap.add_argument("--scaling-ticks", type=int, default=5, help="routing ticks per N")
+    ap.add_argument("--no-scaling", action="store_true", help="skip the scaling curve")
     args = ap.parse_args()
     if args.child:
         print(json.dumps(_mission(args.child, args.max_ticks)))
         return 0
-    rows = []
+    if args.scale_child:
+        print(json.dumps(_scaling_point(args.scale_child, args.scaling_ticks)))
+        return 0
+
+    cmp = bare_tree_comparison()
+    floor_us = numpy_lower_bound()
+    print(f"{time.strftime('%Y-%m-%d')}, Python {sys.version.split()[0]}")
+    print(
+        "mission     robots  status     ticks  CPU s  wall s  fleet ticks/s  robot-ticks/s"
+        "  us/robot-tick  x bare tree  x numpy  peak MB"
+    )
     for name, path in MISSIONS:
         if args.quick and name == "R1000+T50":
             continue
-        cmd = [sys.executable, __file__, "--child", path]
-        if name == "R1000+T50" and args.r1000_ticks:
-            cmd += ["--max-ticks", str(args.r1000_ticks)]
-        out = subprocess.run(
-            cmd,
-            capture_output=True,
-            text=True,
-            cwd=ROOT,
-            check=False,
+        extra = (
+            ["--max-ticks", str(args.r1000_ticks)]
+            if name == "R1000+T50" and args.r1000_ticks
+            else []
         )
-        if out.returncode != 0:
-            print(f"{name}: failed\n{out.stderr[-2000:]}", file=sys.stderr)
+        try:
+            r = _child(["--child", path, *extra])
+        except RuntimeError as exc:
+            print(f"{name}: failed\n{exc}", file=sys.stderr)
             continue
-        rows.append((name, json.loads(out.stdout.strip().splitlines()[-1])))
-    print(
-        "mission     robots  status     ticks  build s  run s   fleet ticks/s  robot-ticks/s"
-        "  us/tree-tick  peak MB"
-    )
-    for name, r in rows:
+        us = r["us_per_robot_tick"]
         print(
             f"{name:<11} {r['robots']:>6}  {r['status']:<10} {r['ticks']:>5}  "
-            f"{r['build_s']:>7.2f} {r['run_s']:>6.1f}  {r['fleet_ticks_per_s']:>13.1f}"
-            f"  {r['robot_ticks_per_s']:>13.0f}  {r['us_per_tree_tick']:>12.0f}"
-            f"  {r['peak_mb']:>7.0f}"
+            f"{r['cpu_s']:>5.1f}  {r['wall_s']:>6.1f}  {r['fleet_ticks_per_s']:>13.1f}"
+            f"  {r['robot_ticks_per_s']:>13.0f}  {us:>13.0f}  {us / cmp['bare_us_per_tick']:>11.1f}"
+            f"  {us / floor_us:>7.0f}  {r['peak_mb']:>7.0f}"
         )
-    cmp = bare_tree_comparison()
     print(
-        f"\nper-robot tick, routing phase of R20+T3: ours {cmp['ours_us_per_robot_tick']:.0f} us "
-        f"({cmp['rounds_per_robot_tick']:.2f} deliberation rounds of "
-        f"{cmp['ours_us_per_tree_tick']:.0f} us); bare py_trees tree of the same shape "
-        f"{cmp['bare_us_per_tick']:.0f} us per tick; ratio per round "
-        f"{cmp['ours_us_per_tree_tick'] / cmp['bare_us_per_tick']:.2f}x"
+        f"\none deliberation round of a robot's tree (R20+T3 routing, leaves' work included): "
+        f"{cmp['ours_us_per_round']:.0f} us; bare stock py_trees tree of the same shape "
+        f"{cmp['bare_us_per_tick']:.0f} us; "
+        f"ratio {cmp['ours_us_per_round'] / cmp['bare_us_per_tick']:.2f}x "
+        f"({cmp['rounds_per_robot_tick']:.2f} rounds per robot-tick)"
     )
+    print(f"whole-fleet numpy lower bound of a routing tick: {floor_us:.1f} us per robot (N=1000)")
     rb = render_benchmark()
     if rb:
         print(f"render: {rb['nodes']}-node tree to SVG in {rb['svg_s']:.2f} s")
+    if args.no_scaling:
+        return 0
+    points = []
+    for n in SCALING:
+        if args.quick and n > 1000:
+            continue
+        try:
+            points.append(
+                _child(["--scale-child", str(n), "--scaling-ticks", str(args.scaling_ticks)])
+            )
+        except RuntimeError as exc:
+            print(f"scaling N={n}: failed\n{exc}", file=sys.stderr)
+            continue
+        p = points[-1]
+        print(
+            f"N={n:>5}: build {p['build_cpu_s']:6.1f} s, release tick {p['release_tick_s']:7.2f} s,"
+            f" routing tick {p['routing_tick_s']:7.3f} s, peak {p['peak_mb']:.0f} MB",
+            flush=True,
+        )
+    if len(points) >= 2:
+        out = ROOT / "benchmarks" / "scaling.png"
+        slope = plot_scaling(points, out)
+        print(f"scaling exponent of a routing tick: {slope:.2f} (figure {out.relative_to(ROOT)})")
     return 0
 
 

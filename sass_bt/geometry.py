@@ -58,17 +58,20 @@ def min_distance_during_motion(
     The arguments broadcast against each other along their leading axes (the last axis holds
     ``x, y``); a float comes back when every argument is a single point.
     """
-    rel = np.asarray(p_a, dtype=float) - np.asarray(p_b, dtype=float)
-    vel = np.asarray(d_a, dtype=float) - np.asarray(d_b, dtype=float)
-    if rel.shape != vel.shape:
-        rel, vel = np.broadcast_arrays(rel, vel)
-    speed2 = np.einsum("...i,...i->...", vel, vel)
-    approach = -np.einsum("...i,...i->...", rel, vel)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.where(speed2 > 0.0, approach / np.where(speed2 > 0.0, speed2, 1.0), 0.0)
-    t = np.clip(t, 0.0, 1.0)
-    closest = rel + t[..., None] * vel
-    distance = np.sqrt(np.einsum("...i,...i->...", closest, closest))
+    # Component-wise: for the small arrays of one robot's checks, numpy's per-call overhead
+    # is the cost, so this avoids einsum, where and the (…, 2) temporaries.
+    pa, pb = np.asarray(p_a, dtype=float), np.asarray(p_b, dtype=float)
+    da, db = np.asarray(d_a, dtype=float), np.asarray(d_b, dtype=float)
+    rx, ry = pa[..., 0] - pb[..., 0], pa[..., 1] - pb[..., 1]
+    vx, vy = da[..., 0] - db[..., 0], da[..., 1] - db[..., 1]
+    if rx.shape != vx.shape:
+        rx, ry, vx, vy = np.broadcast_arrays(rx, ry, vx, vy)
+    speed2 = vx * vx + vy * vy
+    approach = -(rx * vx + ry * vy)
+    t = np.divide(approach, speed2, out=np.zeros(np.shape(speed2)), where=speed2 > 0.0)
+    np.clip(t, 0.0, 1.0, out=t)
+    cx, cy = rx + t * vx, ry + t * vy
+    distance = np.sqrt(cx * cx + cy * cy)
     if distance.ndim == 0:
         return float(distance)
     return distance

@@ -219,10 +219,41 @@ def agreement(own: object, received: Sequence[object]) -> int:
     Zero means "end": execute the atomic operation. Anything else is a conflict.
     """
     if type(own) is tuple and type(received) is tuple:
-        # Items are (queue, plan) tuples: for them ``!=`` is ``not ==``, which count() runs
-        # in C, and a group that agrees shares its queue objects, so each test is short.
+        # Items are (queue, plan) tuples: for them ``!=`` is ``not ==``. A big group sends
+        # every robot the same n item objects, so each item's equality class is looked up
+        # by identity (one hash of its content, ever) instead of compared n times.
+        if len(received) >= _LARGE:
+            if len(_BY_ID) + len(received) >= _MEMO_ROWS:
+                _BY_ID.clear()
+                _CLASSES.clear()
+            mine = _equality_class(own)
+            if mine is not None:
+                classes = list(map(_equality_class, received))
+                if None not in classes:
+                    return len(received) - classes.count(mine)
         return len(received) - received.count(own)
     return sum(1 for item in received if item != own)
+
+
+_BY_ID: dict[int, tuple[object, int]] = {}
+_CLASSES: dict[object, int] = {}
+
+
+def _equality_class(item: object) -> int | None:
+    """A number shared by exactly the items equal to ``item`` (``None``: not hashable).
+
+    Keyed by identity first; the table keeps every item it numbers alive, so an identity is
+    never reused while known. Equal items hash equal, so equal items get the same number.
+    """
+    hit = _BY_ID.get(id(item))
+    if hit is not None:
+        return hit[1]
+    try:
+        number = _CLASSES.setdefault(item, len(_CLASSES))
+    except TypeError:
+        return None
+    _BY_ID[id(item)] = (item, number)
+    return number
 
 
 def task_ranks(priorities: Mapping[int, int]) -> dict[int, int]:

@@ -101,7 +101,6 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         return run_zenoh(args)
     from ..scenario.schema import load_scenario
-    from ..sim.plot import plot_trajectories
     from ..sim.simulation import Simulation
 
     if args.replay and (not args.out or args.no_trace):
@@ -126,6 +125,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         )
         if not args.no_trace:
             result.trace.write_csv(out / "trace.csv")
+        from ..sim.plot import plot_trajectories  # matplotlib only when a picture is asked for
+
         plot_trajectories(result, out / "trajectories.png")
         if sim.recorder is not None:
             sim.recorder.write(out / "tree_status.json.gz")
@@ -143,7 +144,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0 if result.status == "completed" else 3
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The parser; for ``sass run ...`` (``argv``) without the other sub-commands' imports."""
     p = argparse.ArgumentParser(
         prog="sass",
         description="Self-Adaptive Swarm System on py_trees: run scenarios, planners and trees.",
@@ -174,6 +176,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--run-id", help="key prefix sass/<id>/ of a zenoh run (default: random)")
     run.set_defaults(func=cmd_run)
+    if argv and argv[0] == "run":
+        return p  # a run needs none of the other sub-commands (nor their imports)
     for module in _SUBCOMMANDS:
         try:
             mod = importlib.import_module(module)
@@ -186,7 +190,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     try:
         return int(args.func(args))

@@ -153,13 +153,12 @@ class Simulation:
         if self._kdtree is None:
             self._kdtree = cKDTree(w.position)
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
-        mask = np.zeros(w.n, dtype=bool)
-        for hit in self._kdtree.query_ball_point(pts, reach):
-            mask[hit] = True
-        mask &= ~self._routing | ~w.alive
+        # The discs within reach of any point, ascending, without an N-length mask.
+        hits = self._kdtree.query_ball_point(pts, reach)
+        near = np.unique(np.concatenate([np.asarray(h, dtype=np.intp) for h in hits]))
+        near = near[~self._routing[near] | ~w.alive[near]]
         if exclude >= 0:
-            mask[exclude] = False
-        near = np.flatnonzero(mask)
+            near = near[near != exclude]
         if near.size == 0:
             return ()
         xy = w.position[near].tolist()
@@ -245,13 +244,17 @@ class Simulation:
 
     def _notice_rejoins(self) -> None:
         """Partitions that meet again reconcile: a merge of communication components."""
-        from ..comm.graph import components, unit_disk_graph
+        from ..comm.graph import _fits_in_range, components, unit_disk_graph
 
         w = self.world
         alive = np.flatnonzero(w.alive)
         if len(alive) < 2:
             return
-        labels = components(unit_disk_graph(w.position[alive], w.comm_range[alive]))
+        pos, ranges = w.position[alive], w.comm_range[alive]
+        if _fits_in_range(pos, ranges):  # everyone hears everyone: one component, no graph
+            labels = np.zeros(len(alive), dtype=np.int32)
+        else:
+            labels = components(unit_disk_graph(pos, ranges))
         count = int(labels.max()) + 1 if len(labels) else 0
         if 0 < count < self._components and self._components != 1 << 30:
             # Reconcile only where robots that now hear each other act on different plans.
