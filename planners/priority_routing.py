@@ -210,6 +210,14 @@ class PriorityRouting:
         )
         return goal if waypoint is None else waypoint
 
+    def _turns(self) -> tuple[np.ndarray, np.ndarray]:
+        """Cosines and sines of the detour angles (computed once per planner)."""
+        turns = self.__dict__.get("_turn_cache")
+        if turns is None:
+            theta = np.radians(np.asarray(self.detour_angles))
+            turns = self.__dict__["_turn_cache"] = (np.cos(theta), np.sin(theta))
+        return turns
+
     def _candidates(
         self, position: np.ndarray, target: np.ndarray, goal: np.ndarray, step: float
     ) -> np.ndarray:
@@ -229,10 +237,10 @@ class PriorityRouting:
         if not self.allow_detours or not self.detour_angles:
             return straight[None, :]
         slack = step if self.detour_slack is None else self.detour_slack
-        theta = np.radians(np.asarray(self.detour_angles))
+        cos, sin = self._turns()
         # Positive rotation is clockwise on a y-down screen: a right-hand turn.
-        right = step * _rotate(unit, theta)
-        left = step * _rotate(unit, -theta)
+        right = step * _rotate(unit, cos, sin)
+        left = step * _rotate(unit, cos, -sin)
         to_goal = goal - position
         left_first = np.hypot(*(to_goal - left).T) < np.hypot(*(to_goal - right).T) - _TIE
         first = np.where(left_first[:, None], left, right)
@@ -284,8 +292,7 @@ class PriorityRouting:
             away = np.flatnonzero((margin < 0.0) & (margin > margin_now + 1e-9))
             order.append(away[np.argsort(-margin[away], kind="stable")])
         preferred = np.concatenate(order)
-        free = discs.free(row, position, radius, options, self.clearance)
-        free_ahead = discs.free(row, position, radius, options, self.clearance, ahead_only=True)
+        free, free_ahead = discs.free_both(row, position, radius, options, self.clearance)
         best = preferred[free_ahead[preferred]]
         claim = options[best[0]] if len(best) and not free[best[0]] else None
         if blocking:
@@ -357,9 +364,34 @@ class _Discs:
         )
         return np.all(np.asarray(closest) >= threshold[None, :], axis=1)
 
+    def free_both(
+        self, row: int, position: np.ndarray, radius: float, options: np.ndarray, clearance: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``free`` and ``free(..., ahead_only=True)`` from one swept-distance computation."""
+        reach = float(np.hypot(*options.T).max())
+        gap = self.pos - position
+        moves = np.sqrt(np.einsum("ij,ij->i", self.step, self.step))
+        near = (
+            np.sqrt(np.einsum("ij,ij->i", gap, gap))
+            <= (self.rad + radius + reach + moves + clearance) * (1.0 + 1e-9) + 1e-9
+        )
+        near[row] = False
+        if not near.any():
+            every = np.ones(len(options), dtype=bool)
+            return every, every.copy()
+        other_pos, other_step = self.pos[near], self.step[near]
+        needed = self.rad[near] + radius + clearance
+        now = geometry.min_distance_during_motion(position, np.zeros(2), other_pos, np.zeros(2))
+        threshold = np.minimum(needed, now)
+        closest = geometry.min_distance_during_motion(
+            position, options[:, None, :], other_pos[None, :, :], other_step[None, :, :]
+        )
+        clear = np.asarray(closest) >= threshold[None, :]
+        ahead = ~self.yielding[near]
+        return np.all(clear, axis=1), np.all(clear[:, ahead], axis=1)
 
-def _rotate(unit: np.ndarray, theta: np.ndarray) -> np.ndarray:
-    cos, sin = np.cos(theta), np.sin(theta)
+
+def _rotate(unit: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
     return np.column_stack((unit[0] * cos - unit[1] * sin, unit[0] * sin + unit[1] * cos))
 
 
