@@ -9,6 +9,7 @@ import pytest
 from sass_bt.errors import SassError
 from sass_bt.experiments import load_suite, run_suite
 from sass_bt.experiments.backends import DaskBackend, LocalBackend, make_backend
+from sass_bt.planning import registry
 
 pytest.importorskip("dask.distributed")
 
@@ -23,6 +24,12 @@ sweep:
   - {law: Low_E, formation: 'test_experiments_planners:ExplodingFormation', label: boom}
 metrics: [conflicts.total, routing_waits, energy.total, consumed.max, trace_sha256]
 """
+
+
+@pytest.fixture(autouse=True)
+def allow_test_planners(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The sweeps name planners of tests/test_experiments_planners.py by module:Class."""
+    monkeypatch.setenv(registry.ALLOW_ENV, "test_experiments_planners")
 
 
 def test_dask_local_cluster_gives_the_local_table(tmp_path: Path) -> None:

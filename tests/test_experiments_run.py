@@ -16,6 +16,7 @@ from sass_bt.experiments.plot import plot_directory
 from sass_bt.experiments.report import SUPPORTED, render, write_report
 from sass_bt.experiments.results import Results
 from sass_bt.experiments.store import FILE, TrialStore, read_records
+from sass_bt.planning import registry
 
 SWEEP = """\
 format: 1
@@ -33,6 +34,12 @@ figures:
   - {name: table, kind: table, title: Consumed, metrics: [consumed.max, consumed.mean]}
   - {name: grouped, title: Grouped, metrics: [energy.total], x: law, group: formation}
 """
+
+
+@pytest.fixture(autouse=True)
+def allow_test_planners(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The sweeps name planners of tests/test_experiments_planners.py by module:Class."""
+    monkeypatch.setenv(registry.ALLOW_ENV, "test_experiments_planners")
 
 
 def _suite(tmp_path: Path, text: str = SWEEP) -> Suite:
@@ -83,7 +90,9 @@ def test_sweep_writes_one_row_per_trial_and_resumes_as_a_no_op(tmp_path: Path) -
     assert str(jsonl[0]["energy.total"]) == rows[0]["energy.total"]  # CSV floats round-trip
     # an edited file is new trials: the old records stay in the store, not in the table
     edited = _suite(tmp_path, SWEEP.replace("tick_limit: 58", "tick_limit: 57")).first_trials(1)
-    third = run_suite(edited, out, backend=LocalBackend(workers=2), progress=False)
+    with pytest.raises(SassError, match="another experiment"):
+        run_suite(edited, out, backend=LocalBackend(workers=2), progress=False)
+    third = run_suite(edited, out, backend=LocalBackend(workers=2), progress=False, append=True)
     assert (third.already, third.ran, third.other) == (0, 3, 6)
     assert len(_csv(out)) == 3
 

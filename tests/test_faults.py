@@ -47,6 +47,7 @@ def _line_scenario(xs: list[float], comm_range: float) -> dict:
         "name": "line",
         "seed": 1,
         "tick_limit": 10,
+        "world": {"width": max(1500.0, max(xs) + 100.0), "height": 900.0},
         "robots": {"positions": [[x, 100.0] for x in xs], "comm_range": comm_range},
         "tasks": [{"id": 1, "center": [900, 800], "radius": 50, "release": {"tick": 5000}}],
     }
@@ -180,6 +181,8 @@ def random_scenarios(draw: st.DrawFn) -> dict:
     tasks = []
     for i in range(k):
         c = rng.uniform([350, 150], [1300, 750])
+        while any(np.hypot(*(c - t["center"])) < 120.0 for t in tasks):  # discs apart
+            c = rng.uniform([350, 150], [1300, 750])
         tasks.append(
             {
                 "id": i + 1,

@@ -127,12 +127,13 @@ def test_an_unknown_name_is_answered_with_the_known_ones() -> None:
 
 def test_module_colon_class_names_an_unpublished_planner(site: Path) -> None:
     (site / "third_party_planner.py").write_text(THIRD_PARTY, encoding="utf-8")
-    cls = registry.resolve("formation", "third_party_planner:Copy")
-    assert cls.__name__ == "Copy"
-    assert registry.resolve("formation", "planners.greedy:GreedyNearestFormation") is (
-        GreedyNearestFormation
-    )
-    assert type(registry.create("formation", "third_party_planner:Copy")).__name__ == "Copy"
+    with registry.allowing("third_party_planner", "planners"):
+        cls = registry.resolve("formation", "third_party_planner:Copy")
+        assert cls.__name__ == "Copy"
+        assert registry.resolve("formation", "planners.greedy:GreedyNearestFormation") is (
+            GreedyNearestFormation
+        )
+        assert type(registry.create("formation", "third_party_planner:Copy")).__name__ == "Copy"
 
 
 @pytest.mark.parametrize(
@@ -147,7 +148,10 @@ def test_module_colon_class_names_an_unpublished_planner(site: Path) -> None:
     ],
 )
 def test_a_bad_module_path_is_one_clear_error(kind: str, name: str, message: str) -> None:
-    with pytest.raises(PlannerError, match=message) as info:
+    with (
+        registry.allowing("no_such_module_x", "planners", "math", "pathlib"),
+        pytest.raises(PlannerError, match=message) as info,
+    ):
         registry.resolve(kind, name)
     assert "\n" not in str(info.value)
 

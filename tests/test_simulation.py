@@ -56,7 +56,11 @@ def test_static_scenario_three_groups(paper_runs: dict) -> None:
 
 def _random_scenario(seed: int, n: int, k: int, mins: list[int]) -> dict:
     rng = np.random.default_rng(seed)
-    centres = rng.uniform([500, 150], [1400, 750], (k, 2))
+    centres: list[np.ndarray] = []
+    while len(centres) < k:  # task discs may not overlap: redraw a centre that would
+        c = rng.uniform([500, 150], [1400, 750])
+        if all(np.hypot(*(c - d)) >= 160.0 for d in centres):
+            centres.append(c)
     return {
         "name": f"random-{seed}",
         "seed": seed,

@@ -265,6 +265,7 @@ SUBTREES = """format: 1
 main: Robot
 trees:
   Robot:
+    ports: {stage: "in: set by the caller", goal_a: "in: first goal", goal_b: "in: second goal"}
     root:
       type: Sequence
       name: tick
@@ -323,6 +324,7 @@ def test_include_replaces_a_tree_everywhere(tmp_path: Path) -> None:
 main: Robot
 trees:
   Robot:
+    ports: {goal: "in: where to go"}
     root:
       type: Sequence
       name: tick

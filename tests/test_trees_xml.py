@@ -225,6 +225,7 @@ GROOT = """<?xml version="1.0" encoding="UTF-8"?>
   </BehaviorTree>
   <TreeNodesModel>
     <SubTree ID="Go"><input_port name="goal">where to go</input_port></SubTree>
+    <SubTree ID="Main"><input_port name="goal">set by the caller</input_port></SubTree>
   </TreeNodesModel>
 </root>
 """

@@ -34,8 +34,34 @@ def _planner_overrides(values: Sequence[str] | None) -> dict[str, str]:
     return out
 
 
-def format_summary(s: dict[str, Any]) -> str:
-    """The end-of-run table."""
+def add_allow_import(parser: argparse.ArgumentParser) -> None:
+    """``--allow-import MODULE``: the one way (with its environment variable) to run code a
+    data file names as ``module:Class`` (``docs/security.md``)."""
+    parser.add_argument(
+        "--allow-import",
+        action="append",
+        metavar="MODULE",
+        default=[],
+        help="allow planners named 'MODULE:Class' in data files from this module or package "
+        "(repeatable, or comma-separated; also SASS_ALLOW_IMPORT=mod1,mod2)",
+    )
+
+
+def _allow_imports(args: argparse.Namespace) -> None:
+    from ..planning import registry
+
+    modules = [m for item in getattr(args, "allow_import", None) or () for m in item.split(",")]
+    for module in modules:
+        if not all(part.isidentifier() for part in module.strip().split(".")):
+            raise SassError(
+                f"--allow-import '{module}' is not a module name", fix="write e.g. mylab.planners"
+            )
+    registry.allow_imports(modules)
+
+
+def format_summary(s: dict[str, Any], *, dt: float | None = None) -> str:
+    """The end-of-run table; ``dt`` (the scenario's ``world.dt``, seconds a tick stands
+    for) adds the mission time in seconds."""
     c, e, comm = s["conflicts"], s["energy"], s["comm"]
     dist = s["distance"]["per_robot"]
     rows = [
@@ -43,7 +69,9 @@ def format_summary(s: dict[str, Any]) -> str:
         ("planners", ", ".join(f"{k}={v}" for k, v in s["planners"].items())),
         (
             "status",
-            f"{s['status']} after {s['ticks']} ticks, "
+            f"{s['status']} after {s['ticks']} ticks"
+            + (f" ({s['ticks'] * dt:g} s)" if dt is not None else "")
+            + ", "
             f"{s['tasks_completed']}/{s['tasks_total']} tasks completed",
         ),
         (
@@ -95,52 +123,97 @@ def format_summary(s: dict[str, Any]) -> str:
     return "\n".join(f"{k.ljust(width)}  {v}" for k, v in rows)
 
 
+RUN_OUTPUTS = (
+    "results.json",
+    "trace.csv",
+    "trajectories.png",
+    "tree_status.json.gz",
+    "timeline.json.gz",
+    "replay.html",
+)
+"""Every file ``sass run --out`` may write; the ones a run does not write are removed."""
+
+
+def _tree_option(value: str | None) -> str | None:
+    """``--tree`` as the shell means it: relative to the current directory, never elsewhere."""
+    if value is None:
+        return None
+    path = Path(value)
+    if not path.is_file():
+        what = "is a directory" if path.is_dir() else "file not found"
+        raise SassError(
+            f"'{value}': {what}",
+            place="--tree",
+            fix=f"give a tree file; relative paths are taken from {Path.cwd()}",
+        )
+    return str(path.resolve())
+
+
 def cmd_run(args: argparse.Namespace) -> int:
+    from ..scenario.schema import check_seed, load_scenario
+
+    if args.seed is not None:
+        args.seed = check_seed(args.seed)  # blamed on --seed, whichever runtime runs it
     if args.runtime == "zenoh":
         from .launch import run_zenoh
 
         return run_zenoh(args)
-    from ..scenario.schema import load_scenario
+    from .. import outputs
     from ..sim.simulation import Simulation
 
     if args.replay and (not args.out or args.no_trace):
         raise SassError("--replay writes replay.html from the run's outputs", fix="add --out DIR")
+    seed = args.seed
+    tree = _tree_option(args.tree)
+    out = outputs.output_dir(args.out) if args.out else None
     scenario = load_scenario(
-        args.scenario, law=args.law, seed=args.seed, planners=_planner_overrides(args.planner)
+        args.scenario, law=args.law, seed=seed, planners=_planner_overrides(args.planner)
     )
-    tree = Path(args.tree).resolve() if args.tree else None  # from the current directory
-    sim = Simulation(scenario, tree=tree, record_tree=bool(args.out))
+    sim = Simulation(scenario, tree=tree, record_tree=out is not None)
     timeline = None
-    if args.out:
+    if out is not None:
         from ..replay.timeline import TimelineRecorder
 
         timeline = TimelineRecorder(sim)
     result = sim.run(progress=not args.quiet)
-    print(format_summary(result.summary))
-    if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "results.json").write_text(
-            json.dumps(result.summary, indent=1) + "\n", encoding="utf-8"
-        )
-        if not args.no_trace:
-            result.trace.write_csv(out / "trace.csv")
-        from ..sim.plot import plot_trajectories  # matplotlib only when a picture is asked for
+    print(format_summary(result.summary, dt=scenario.dt))
+    if out is None:
+        return 0 if result.status == "completed" else 3
+    from ..sim.plot import plot_trajectories  # matplotlib only when a picture is asked for
 
-        plot_trajectories(result, out / "trajectories.png")
-        if sim.recorder is not None:
-            sim.recorder.write(out / "tree_status.json.gz")
-        if timeline is not None:
-            timeline.write(out / "timeline.json.gz")
-        print(
-            f"wrote {out / 'results.json'}, {out / 'trace.csv'}, {out / 'trajectories.png'}, "
-            f"{out / 'tree_status.json.gz'}, {out / 'timeline.json.gz'}"
-        )
-        if args.replay:
-            from ..replay import data, html
+    written: list[Path] = []
 
-            page = html.write_html(data.load_run(out), out / "replay.html")
-            print(f"wrote {page} ({page.stat().st_size / 1024:.0f} KB)")
+    def write(name: str, writer: Any) -> None:
+        with outputs.atomic(out / name) as tmp:
+            writer(tmp)
+        written.append(out / name)
+
+    write(
+        "results.json",
+        lambda p: p.write_text(json.dumps(result.summary, indent=1) + "\n", encoding="utf-8"),
+    )
+    if not args.no_trace:
+        write("trace.csv", result.trace.write_csv)
+    write("trajectories.png", lambda p: plot_trajectories(result, p))
+    if sim.recorder is not None:
+        write("tree_status.json.gz", sim.recorder.write)
+    if timeline is not None:
+        write("timeline.json.gz", timeline.write)
+    stale = [out / n for n in RUN_OUTPUTS if out / n not in written and (out / n).exists()]
+    if args.replay:
+        stale = [p for p in stale if p.name != "replay.html"]
+    for path in stale:
+        path.unlink()
+    print(f"wrote {', '.join(str(p) for p in written)}")
+    if stale:
+        print(f"removed {', '.join(p.name for p in stale)} of an earlier run in {out}")
+    if args.replay:
+        from ..replay import data, html
+
+        run = data.load_run(out)
+        write("replay.html", lambda p: html.write_html(run, p))
+        page = out / "replay.html"
+        print(f"wrote {page} ({page.stat().st_size / 1024:.0f} KB)")
     return 0 if result.status == "completed" else 3
 
 
@@ -153,15 +226,21 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run one scenario")
     run.add_argument("scenario", help="scenario YAML file")
-    run.add_argument("--law", help="priority law: Low_E, High_E, T+Low_E, T+High_E")
-    run.add_argument("--seed", type=int, help="override the scenario's seed")
+    from ..negotiation import LAWS
+
+    run.add_argument("--law", help=f"priority law: {', '.join(LAWS)}")
+    run.add_argument("--seed", help="override the scenario's seed (a non-negative integer)")
     run.add_argument(
         "--planner",
         action="append",
         metavar="KIND=NAME",
         help="swap a planner, e.g. formation=cata-u (repeatable)",
     )
-    run.add_argument("--tree", help="tree file, YAML or BT.CPP XML (default: the scenario's)")
+    run.add_argument(
+        "--tree",
+        help="tree file, YAML or BT.CPP XML, relative to the current directory "
+        "(default: the scenario's)",
+    )
     run.add_argument("--out", help="directory for results.json, trace.csv, trajectories.png")
     run.add_argument("--no-trace", action="store_true", help="do not write trace.csv")
     run.add_argument(
@@ -175,6 +254,7 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         help="sim: one process; zenoh: a world process and one process per robot",
     )
     run.add_argument("--run-id", help="key prefix sass/<id>/ of a zenoh run (default: random)")
+    add_allow_import(run)
     run.set_defaults(func=cmd_run)
     if argv and argv[0] == "run":
         return p  # a run needs none of the other sub-commands (nor their imports)
@@ -194,6 +274,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser(argv)
     args = parser.parse_args(argv)
     try:
+        _allow_imports(args)
         return int(args.func(args))
     except SassError as exc:
         print(f"sass: error: {exc}", file=sys.stderr)

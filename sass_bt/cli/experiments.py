@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from ..experiments.backends import BACKENDS, DEFAULT_WORKERS
+from .app import add_allow_import
 
 
 def _command(args: argparse.Namespace) -> str:
@@ -59,10 +60,18 @@ def cmd_run(args: argparse.Namespace) -> int:
             progress=not args.quiet,
             retry_errors=args.retry_errors,
             command=_command(args),
+            append=args.append,
+            force=args.force,
         )
     finally:
         signal.signal(signal.SIGTERM, previous)
     out = Path(args.out)
+    for line in outcome.damaged:
+        print(
+            f"note: {out / 'trials.jsonl'}:{line}: damaged record skipped; "
+            "a trial it held is run again",
+            file=sys.stderr,
+        )
     print(
         f"{suite.name}: {outcome.recorded}/{outcome.total} trials recorded "
         f"({outcome.already} from before, {outcome.ran} run now in "
@@ -93,8 +102,11 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
+    from .. import outputs
     from ..experiments.report import write_report
 
+    if args.output:
+        outputs.output_file(args.output, option="--output")
     path = write_report(args.dir, output=args.output)
     print(f"wrote {path}")
     return 0
@@ -118,12 +130,25 @@ def register(subparsers: Any) -> None:
     )
     run.add_argument("--trials", type=int, help="run only the first N seeds of each experiment")
     run.add_argument("--retry-errors", action="store_true", help="run failed trials again")
+    mix = run.add_mutually_exclusive_group()
+    mix.add_argument(
+        "--append",
+        action="store_true",
+        help="--out holds another experiment: keep its results beside this one's",
+    )
+    mix.add_argument(
+        "--force",
+        action="store_true",
+        help="--out holds another experiment: discard its results",
+    )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_allow_import(run)
     run.set_defaults(func=cmd_run)
 
     check = sub.add_parser("check", help="validate an experiment file and list its cells")
     check.add_argument("file")
     check.add_argument("--trials", type=int, help="count only the first N seeds")
+    add_allow_import(check)
     check.set_defaults(func=cmd_check)
 
     plot = sub.add_parser("plot", help="draw the figures of a results directory")

@@ -27,6 +27,9 @@ def register(subparsers: Any) -> None:
 
     v = sub.add_parser("validate", help="check tree files (YAML or BT.CPP XML); non-zero on error")
     v.add_argument("files", nargs="+", metavar="FILE")
+    from .app import add_allow_import
+
+    add_allow_import(v)
     v.set_defaults(func=cmd_validate)
 
     e = sub.add_parser("export", help="write a tree file as BehaviorTree.CPP XML (Groot2)")
@@ -87,11 +90,13 @@ def load_any(path: str) -> model.TreeDocument:
 
 def _emit(text: str | bytes, output: str | None) -> None:
     if output:
-        out = Path(output)
+        from .. import outputs
+
+        out = outputs.output_file(output)
         if isinstance(text, bytes):
-            out.write_bytes(text)
+            outputs.write_bytes(out, text)
         else:
-            out.write_text(text, encoding="utf-8")
+            outputs.write_text(out, text)
         return
     if isinstance(text, bytes):
         if sys.stdout.isatty():

@@ -54,6 +54,31 @@ def stat(values: list[float]) -> Stat:
     return Stat(mean, math.sqrt(var), n)
 
 
+_ROW_KEYS = ("experiment", "cell", "status", "seed", "label")
+
+
+def _read_rows(path: Path, fix: str) -> list[dict[str, Any]]:
+    """The table's rows; a damaged line is one error naming the file and the line."""
+    if not path.exists():
+        return []
+    rows: list[dict[str, Any]] = []
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SassError(f"cannot read: {exc}", file=str(path), fix=fix) from None
+    for number, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except ValueError:
+            row = None
+        if not isinstance(row, dict) or any(k not in row for k in _ROW_KEYS):
+            raise SassError("damaged line: not a result row", file=str(path), line=number, fix=fix)
+        rows.append(row)
+    return rows
+
+
 class Results:
     def __init__(self, directory: str | Path) -> None:
         self.directory = Path(directory)
@@ -64,11 +89,22 @@ class Results:
                 file=str(self.directory),
                 fix="run 'sass experiment run FILE --out DIR' first",
             )
-        doc = json.loads(spec.read_text(encoding="utf-8"))
-        self.suite: dict[str, Any] = doc["suite"]
-        self.runs: list[dict[str, Any]] = doc.get("runs", [])
-        self.rows = table.read(self.directory)
-        self.experiments = {e["name"]: e for e in self.suite["experiments"]}
+        rerun = "run 'sass experiment run FILE --out DIR' again to rewrite it"
+        try:
+            doc = json.loads(spec.read_text(encoding="utf-8"))
+            self.suite: dict[str, Any] = doc["suite"]
+            self.runs: list[dict[str, Any]] = list(doc.get("runs", []))
+            self.experiments = {e["name"]: e for e in self.suite["experiments"]}
+            for e in self.experiments.values():
+                for c in e["cells"]:
+                    int(c["index"]), str(c["label"]), dict(c["axes"])
+        except json.JSONDecodeError as exc:
+            raise SassError(
+                f"damaged: {exc.msg}", file=str(spec), line=exc.lineno, fix=rerun
+            ) from None
+        except (ValueError, TypeError, KeyError, AttributeError) as exc:
+            raise SassError(f"damaged: missing or bad {exc}", file=str(spec), fix=rerun) from None
+        self.rows = _read_rows(self.directory / table.JSONL, rerun)
 
     def rows_of(self, experiment: str, cell: int | None = None) -> list[dict[str, Any]]:
         return [

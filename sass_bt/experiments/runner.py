@@ -7,8 +7,10 @@ runs into it), the store ``trials.jsonl`` and the tidy table ``results.csv`` /
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import datetime
+import hashlib
 import json
 import os
 import platform
@@ -18,11 +20,12 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ..errors import SassError
 from ..scenario.schema import PROJECT_ROOT
 from . import table
 from .backends import Backend
 from .spec import Suite
-from .store import TrialStore
+from .store import FILE, TrialStore, read_store
 from .trial import ERROR
 
 SPEC_FILE = "experiment.json"
@@ -39,7 +42,9 @@ class RunOutcome:
     elapsed_s: float
     other: int = 0
     """Records in the store that belong to no trial of this suite (another file, or an
-    edited one): kept, but not in the table."""
+    edited one, with ``append``): kept, but not in the table."""
+    damaged: tuple[int, ...] = ()
+    """Lines of the store that could not be read; their trials were run again."""
 
     @property
     def recorded(self) -> int:
@@ -78,10 +83,54 @@ def _log_run(out: Path, suite: Suite, run: dict[str, Any], *, finish: bool = Fal
         runs[-1] = {**runs[-1], **run}
     else:
         runs.append(run)
-    doc = {"suite": suite.describe(), "runs": runs}
+    doc = {"suite": suite.describe(), "digest": spec_digest(suite), "runs": runs}
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     os.replace(tmp, path)
+
+
+def spec_digest(suite: Suite) -> str:
+    """What makes two suites the same experiment: every cell's scenario, axes and label, the
+    metrics and figures; not the seeds (``--trials`` runs a prefix of them) nor the path the
+    file was given by."""
+    plain = [
+        {
+            "name": e.name,
+            "metrics": list(e.metrics),
+            "figures": [dataclasses.asdict(f) for f in e.figures],
+            "cells": [[c.label, c.axes, c.scenario_path, c.data] for c in e.cells],
+        }
+        for e in suite.experiments
+    ]
+    text = json.dumps(plain, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+
+
+def _check_same_experiment(out: Path, suite: Suite, *, append: bool, force: bool) -> None:
+    """Refuse to mix the results of two experiments in one directory unless asked to."""
+    path = out / SPEC_FILE
+    if not path.exists() or append:
+        return
+    try:
+        old = json.loads(path.read_text(encoding="utf-8"))
+        name = str(old["suite"]["name"])
+        # a directory written before digests were kept: the same experiment by name
+        same = old["digest"] == spec_digest(suite) if "digest" in old else name == suite.name
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        name, same = "an unreadable experiment", False
+    if same:
+        return
+    if force:
+        for stale in (SPEC_FILE, FILE, table.CSV, table.JSONL):
+            with contextlib.suppress(FileNotFoundError):
+                (out / stale).unlink()
+        return
+    raise SassError(
+        f"holds the results of another experiment ('{name}', or another version of this file)",
+        file=str(out),
+        fix="choose a new --out, or add --append to keep both in one store, or --force to "
+        "discard the old results",
+    )
 
 
 def run_suite(
@@ -92,16 +141,26 @@ def run_suite(
     progress: bool = True,
     retry_errors: bool = False,
     command: str = "",
+    append: bool = False,
+    force: bool = False,
 ) -> RunOutcome:
-    """Run every trial of ``suite`` that ``out`` does not hold yet; return what happened."""
+    """Run every trial of ``suite`` that ``out`` does not hold yet; return what happened.
+
+    A directory holding another experiment is refused unless ``append`` (keep both) or
+    ``force`` (discard the old results)."""
     from tqdm import tqdm
 
     out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise SassError(
+            f"'{out}' is a file, not a directory", place="--out", fix="give a directory"
+        )
+    _check_same_experiment(out, suite, append=append, force=force)
     trials = suite.trials()
     ids = [t.trial_id for t in trials]
     start = time.perf_counter()
     with TrialStore(out) as store:
-        records = store.records()
+        records, damaged = read_store(out)
 
         def pending(trial_id: str) -> bool:
             rec = records.get(trial_id)
@@ -186,4 +245,5 @@ def run_suite(
         interrupted=interrupted,
         elapsed_s=time.perf_counter() - start,
         other=len(set(records) - set(ids)),
+        damaged=tuple(damaged),
     )

@@ -27,13 +27,17 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import math
 import re
+import string
 from functools import cache
 from pathlib import Path
 from typing import Any
 
+from .. import limits
 from ..errors import SassError, did_you_mean
 from ..planning import registry
+from ..scenario.fields import Field
 from ..scenario.schema import PROJECT_ROOT, build_scenario, resolve_path
 from ..trees import load_tree_file
 from ..yamlio import Located, line_of, load_yaml
@@ -43,20 +47,46 @@ from .trial import Trial, trial_id
 
 FORMAT = 1
 FIGURE_KINDS = ("bar", "table")
-_EXPERIMENT_KEYS = {
-    "format",
-    "name",
-    "description",
-    "scenario",
-    "seeds",
-    "trials",
-    "overrides",
-    "sweep",
-    "metrics",
-    "figures",
+#: Every field of an experiment file, stated once (type, default, meaning); the key sets
+#: below and the docs come from it. ``figures.x`` is the field of every figure.
+FIELDS: dict[str, Field] = {
+    "format": Field(int, FORMAT, "file format version"),
+    "name": Field(str, None, "experiment name (letters, digits, - _ . +); default: file name"),
+    "description": Field(str, "", "free text"),
+    "scenario": Field(str, None, "base scenario file, relative to this file or the project"),
+    "include": Field(list, None, "a suite: the experiment files it runs"),
+    "seeds": Field(list, None, "[1, 2, 3] or {start: 1, count: 10}"),
+    "seeds.start": Field(int, 1, "first seed", lo=0),
+    "seeds.count": Field(int, None, "number of seeds", lo=1, hi=limits.MAX_SEEDS),
+    "trials": Field(int, None, "seeds 1..N (or the count of 'seeds')", lo=1, hi=limits.MAX_SEEDS),
+    "overrides": Field(dict, {}, "scenario fields merged into every cell"),
+    "sweep": Field(list, None, "a grid of axes, or a list of grids; 'label' names the cells"),
+    "metrics": Field(list, None, "metric names to keep, or 'all' (default)"),
+    "figures": Field(list, [], "the figures 'sass experiment plot' draws"),
+    "figures.name": Field(str, None, "lower-kebab-case file name"),
+    "figures.title": Field(str, None, "default: the name"),
+    "figures.kind": Field(str, "bar", "bar or table", choices=FIGURE_KINDS),
+    "figures.metrics": Field(list, None, "metrics shown (kept by the experiment)"),
+    "figures.x": Field(str, "label", "an axis of the sweep, or 'label'"),
+    "figures.group": Field(str, None, "an axis: one bar colour per value (one metric only)"),
+    "figures.ylabel": Field(str, "", "y axis label"),
+    "figures.legend": Field(dict, {}, "metric: legend text"),
 }
-_SUITE_KEYS = {"format", "name", "description", "include", "seeds", "trials", "overrides"}
-_FIGURE_KEYS = {"name", "title", "kind", "metrics", "x", "group", "ylabel", "legend"}
+
+
+def _keys(prefix: str, *, exclude: tuple[str, ...] = ()) -> set[str]:
+    depth = prefix.count(".") + 1 if prefix else 0
+    head = f"{prefix}." if prefix else ""
+    return {
+        k[len(head) :]
+        for k in FIELDS
+        if k.startswith(head) and k.count(".") == depth and k[len(head) :] not in exclude
+    }
+
+
+_EXPERIMENT_KEYS = _keys("", exclude=("include",))
+_SUITE_KEYS = _keys("", exclude=("scenario", "sweep", "metrics", "figures"))
+_FIGURE_KEYS = _keys("figures")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 
 Where = tuple[str | int, ...]
@@ -101,6 +131,7 @@ class Experiment:
     figures: tuple[Figure, ...]
 
     def trials(self) -> list[Trial]:
+        allowed = tuple(sorted(registry.allowed_modules()))
         return [
             Trial(
                 trial_id=cell.ids[seed],
@@ -112,6 +143,7 @@ class Experiment:
                 scenario_path=cell.scenario_path,
                 data=cell.data,
                 metrics=self.metrics,
+                allowed_imports=allowed,
             )
             for cell in self.cells
             for seed in self.seeds
@@ -203,9 +235,11 @@ class _File:
                 )
         return value
 
-    def integer(self, value: Any, where: Where, lo: int) -> int:
+    def integer(self, value: Any, where: Where, lo: int, *, hi: int | None = None) -> int:
         if isinstance(value, bool) or not isinstance(value, int) or value < lo:
             raise self.fail(where, f"expected an integer >= {lo}, got {value!r}", f"write {lo}")
+        if hi is not None and value > hi:
+            raise self.fail(where, f"{value} is more than the limit", f"the limit is {hi}")
         return value
 
     def resolve(self, name: str) -> Path:
@@ -276,16 +310,18 @@ def _seeds(f: _File, top: dict[str, Any]) -> tuple[int, ...]:
     if isinstance(spec, list):
         if not spec:
             raise f.fail(("seeds",), "the seed list is empty", "list at least one seed")
+        if len(spec) > limits.MAX_SEEDS:
+            raise f.fail(("seeds",), f"{len(spec)} seeds", f"the limit is {limits.MAX_SEEDS} seeds")
         seeds = tuple(f.integer(s, ("seeds", i), 0) for i, s in enumerate(spec))
         if len(set(seeds)) != len(seeds):
             raise f.fail(("seeds",), "a seed is listed twice", "list each seed once")
     elif spec is not None:
         m = f.mapping(spec, ("seeds",), {"start", "count"})
         start = f.integer(m.get("start", 1), ("seeds", "start"), 0)
-        count = f.integer(m.get("count"), ("seeds", "count"), 1)
+        count = f.integer(m.get("count"), ("seeds", "count"), 1, hi=limits.MAX_SEEDS)
         seeds = tuple(range(start, start + count))
     if "trials" in top:
-        trials = f.integer(top["trials"], ("trials",), 1)
+        trials = f.integer(top["trials"], ("trials",), 1, hi=limits.MAX_SEEDS)
         if seeds is None:
             seeds = tuple(range(1, trials + 1))
         elif len(seeds) != trials:
@@ -331,6 +367,14 @@ def _experiment(
     over = merge(_overrides(f, top), overrides)
     metrics = _metrics(f, top.get("metrics"))
     grids = _grids(f, top.get("sweep"))
+    n_cells = sum(math.prod(len(v) for v in g.values.values()) for g in grids)
+    n_seeds = len(seeds or own_seeds)
+    if n_cells * n_seeds > limits.MAX_TRIALS:
+        raise f.fail(
+            (),
+            f"{n_cells} cells x {n_seeds} seeds = {n_cells * n_seeds} trials",
+            f"the limit is {limits.MAX_TRIALS} trials",
+        )
     base = top.get("scenario")
     if base is not None and not isinstance(base, str):
         raise f.fail(("scenario",), f"expected a scenario file name, got {base!r}", "write a path")
@@ -388,6 +432,7 @@ def _grids(f: _File, spec: Any) -> list[_Grid]:
                     raise f.fail((*where, key), "expected a label template", "write '{law}'")
                 label = raw
                 continue
+
             if not axes_mod.known_axis(str(key)):
                 raise f.fail(
                     (*where, key),
@@ -409,7 +454,16 @@ def _grids(f: _File, spec: Any) -> list[_Grid]:
             values[str(key)] = checked
         if not values and label is None:
             raise f.fail(where, "empty sweep", "give at least one axis")
+        if label is not None:
+            _check_template(f, (*where, "label"), label, values)
         grids.append(_Grid(i, values, label))
+    cells = sum(math.prod(len(v) for v in g.values.values()) for g in grids)
+    if cells > limits.MAX_CELLS:
+        raise f.fail(
+            prefix,
+            f"the sweep makes {cells} cells",
+            f"the limit is {limits.MAX_CELLS} cells; sweep fewer values",
+        )
     return grids
 
 
@@ -419,18 +473,60 @@ def _display(name: str, value: Any) -> str:
     return str(value)
 
 
+_SPEC = re.compile(r"^[<>^]?(\d{1,3})?$")
+
+
+def _template(template: str) -> list[tuple[str, str | None, str]]:
+    """A label template as (text, field, format) parts; ValueError if it is not plain.
+
+    The language is a subset of ``str.format``: ``{name}`` and ``{name:>10}`` (an
+    alignment and a bounded width). No attribute or index walking, no conversions, no
+    nested fields: a template is data, and formats only the cell's own axis values."""
+    parts: list[tuple[str, str | None, str]] = []
+    for text, name, spec, conversion in string.Formatter().parse(template):
+        if name is None:
+            parts.append((text, None, ""))
+            continue
+        if conversion is not None or not name.isidentifier():
+            shown = name + (f"!{conversion}" if conversion else "")
+            raise ValueError(f"'{{{shown}}}' is not a plain field name")
+        match = _SPEC.match(spec or "")
+        if match is None:
+            raise ValueError(f"format '{spec}' of '{name}' is not an alignment and a width")
+        width = int(match.group(1) or 0)
+        if width > limits.MAX_LABEL_WIDTH:
+            raise ValueError(
+                f"width {width} of '{name}' is over the limit of {limits.MAX_LABEL_WIDTH}"
+            )
+        parts.append((text, name, spec or ""))
+    return parts
+
+
+def _check_template(f: _File, where: Where, template: str, values: dict[str, list[Any]]) -> None:
+    names = [k.replace(".", "_") for k in values]
+    try:
+        parts = _template(template)
+    except ValueError as exc:
+        raise f.fail(
+            where, f"label {template!r}: {exc}", "write e.g. '{law} {formation:>8}'"
+        ) from None
+    for _, name, _ in parts:
+        if name is not None and name not in names:
+            raise f.fail(
+                where,
+                f"label {template!r} names '{name}', which is not an axis of this grid",
+                did_you_mean(name, names) if names else "this grid has no axes",
+            )
+
+
 def _label(f: _File, where: Where, template: str | None, axes: dict[str, Any]) -> str:
     shown = {k.replace(".", "_"): _display(k, v) for k, v in axes.items()}
     if template is None:
         return " ".join(shown.values()) or "base"
-    try:
-        return template.format(**shown)
-    except (KeyError, IndexError, ValueError) as exc:
-        raise f.fail(
-            (*where, "label"),
-            f"label '{template}' cannot be filled: {exc!r}",
-            f"use the grid's axes in braces: {', '.join('{' + k + '}' for k in shown)}",
-        ) from None
+    return "".join(
+        text + (format(shown[name], spec) if name is not None else "")
+        for text, name, spec in _template(template)
+    )
 
 
 def _combinations(values: dict[str, list[Any]]) -> list[dict[str, Any]]:

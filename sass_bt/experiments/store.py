@@ -22,21 +22,32 @@ FILE = "trials.jsonl"
 
 def read_records(directory: str | Path) -> dict[str, dict[str, Any]]:
     """Every intact record in ``directory``'s store, by trial id (the last one wins)."""
+    return read_store(directory)[0]
+
+
+def read_store(directory: str | Path) -> tuple[dict[str, dict[str, Any]], list[int]]:
+    """The intact records by trial id, and the numbers of the damaged lines.
+
+    A damaged line (not JSON, or not a trial record) is skipped: its trial counts as not
+    run, so the next run runs it again; the caller says so, with the file and the line."""
     path = Path(directory) / FILE
     out: dict[str, dict[str, Any]] = {}
+    damaged: list[int] = []
     if not path.exists():
-        return out
+        return out, damaged
     with path.open("rb") as fh:
-        for raw in fh:
+        for number, raw in enumerate(fh, start=1):
             if not raw.endswith(b"\n"):
                 break  # torn by a crash mid-write; never acknowledged as finished
             try:
                 record = json.loads(raw)
             except ValueError:
-                continue
-            if isinstance(record, dict) and "trial_id" in record:
-                out[str(record["trial_id"])] = record
-    return out
+                record = None
+            if isinstance(record, dict) and isinstance(record.get("trial_id"), str):
+                out[record["trial_id"]] = record
+            elif raw.strip():
+                damaged.append(number)
+    return out, damaged
 
 
 class TrialStore:

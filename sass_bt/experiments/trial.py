@@ -38,6 +38,9 @@ class Trial:
     scenario_path: str
     data: dict[str, Any]
     metrics: tuple[str, ...]
+    allowed_imports: tuple[str, ...] = ()
+    """Modules the person running the sweep allowed ``module:Class`` names from; a worker
+    process (local or remote) applies the same permission, and no more."""
 
 
 def canonical(value: Any) -> str:
@@ -108,6 +111,7 @@ def error_record(trial: Trial, error: str, detail: str = "") -> dict[str, Any]:
 
 def run_trial(trial: Trial) -> dict[str, Any]:
     """Run one trial; return its record (metrics, or the error it raised)."""
+    from ..planning import registry
     from ..scenario.schema import build_scenario
     from ..sim.simulation import Simulation
     from .metrics import METRICS, measure
@@ -117,8 +121,9 @@ def run_trial(trial: Trial) -> dict[str, Any]:
     if not path.is_absolute():
         path = PROJECT_ROOT / path
     try:
-        scenario = build_scenario(trial.data, path=str(path), seed=trial.seed)
-        result = Simulation(scenario).run(progress=False)
+        with registry.allowing(*trial.allowed_imports):
+            scenario = build_scenario(trial.data, path=str(path), seed=trial.seed)
+            result = Simulation(scenario).run(progress=False)
         metrics = measure(result.summary, tuple(METRICS))  # all: a trial may serve two files
         record = {
             **base_record(trial),

@@ -207,8 +207,11 @@ class _Subject:
             from ..errors import PlannerError
             from . import registry
 
+            # Named in Python code by the person running the checks, not by a data file.
+            module = self.planner.partition(":")[0].strip()
             try:
-                return registry.resolve(self.kind, self.planner)
+                with registry.allowing(*([module] if ":" in self.planner else [])):
+                    return registry.resolve(self.kind, self.planner)
             except PlannerError as exc:
                 raise self.fail(f"cannot be resolved: {exc}") from exc
         return self.planner if isinstance(self.planner, type) else type(self.planner)

@@ -2,7 +2,10 @@
 
 Built-in planners are registered through the same entry points as a third party's
 (``pyproject.toml``, group ``sass_bt.planners.<kind>``); ``module:Class`` names an
-unpublished planner directly. Listing reads only the installed metadata: a planner's module
+unpublished planner directly, but only when the person running the program allowed that
+module (``--allow-import MODULE``, the ``SASS_ALLOW_IMPORT`` environment variable, or
+:func:`allow_imports` from Python): a data file never chooses which code runs
+(``docs/security.md``). Listing reads only the installed metadata: a planner's module
 is imported when a scenario, a tree node or a tool asks for it by name, so one broken plugin
 cannot stop the others. Two distributions registering the same id is an error as soon as that
 id is asked for (and ``sass planners list`` shows both).
@@ -16,6 +19,9 @@ from __future__ import annotations
 import dataclasses
 import functools
 import importlib
+import os
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from importlib import metadata
 from typing import Any
 
@@ -23,6 +29,81 @@ from ..errors import PlannerError, did_you_mean
 from .api import KINDS, Parameter
 
 GROUP = "sass_bt.planners.{kind}"
+
+ALLOW_ENV = "SASS_ALLOW_IMPORT"
+"""Comma-separated modules (or packages) whose ``module:Class`` names may be imported."""
+
+
+def allowed_modules() -> frozenset[str]:
+    """The modules ``module:Class`` names may come from (environment and :func:`allow_imports`).
+
+    Read from the environment at every call, so worker processes inherit the permission."""
+    return frozenset(m.strip() for m in os.environ.get(ALLOW_ENV, "").split(",") if m.strip())
+
+
+def allow_imports(modules: Iterable[str]) -> None:
+    """Allow ``module:Class`` names from ``modules`` (and their submodules), process-wide.
+
+    Kept in the environment so that worker processes started afterwards allow them too."""
+    merged = sorted(allowed_modules() | {m.strip() for m in modules if m.strip()})
+    if merged:
+        os.environ[ALLOW_ENV] = ",".join(merged)
+
+
+@contextmanager
+def allowing(*modules: str) -> Iterator[None]:
+    """``with allowing("mylab.planners"):`` — :func:`allow_imports` for a block only."""
+    before = os.environ.get(ALLOW_ENV)
+    allow_imports(modules)
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop(ALLOW_ENV, None)
+        else:
+            os.environ[ALLOW_ENV] = before
+
+
+def import_allowed(module: str) -> bool:
+    """Whether ``module`` itself, or a package it belongs to, was allowed."""
+    parts = module.split(".")
+    allowed = allowed_modules()
+    return any(".".join(parts[:i]) in allowed for i in range(1, len(parts) + 1))
+
+
+def check_import(target: str, *, what: str) -> None:
+    """Refuse a ``module:Class`` name whose module was not allowed; import nothing."""
+    module = target.partition(":")[0].strip()
+    if not import_allowed(module):
+        raise PlannerError(
+            f"{what}: importing module '{module}' is not allowed",
+            fix=f"install it as an entry point, or allow it: --allow-import {module} "
+            f"(or {ALLOW_ENV}={module})",
+        )
+
+
+def resolve_entry_point(group: str, name: str, *, what: str) -> Any:
+    """The object ``name`` stands for: an entry point of ``group``, or ``module:Class``.
+
+    The one rule for every name a data file gives (planners here; node types alike):
+    installed entry points resolve by name, ``module:Class`` only from an allowed module.
+    An unknown name is an error that lists the installed ones."""
+    if ":" in name:
+        check_import(name, what=what)
+        return _import(name, what)
+    found = [ep for ep in metadata.entry_points(group=group) if ep.name == name]
+    if not found:
+        known = sorted({ep.name for ep in metadata.entry_points(group=group)})
+        raise PlannerError(
+            f"unknown {what} '{name}'", fix=did_you_mean(name, known) if known else "none installed"
+        )
+    if len({ep.value for ep in found}) > 1:
+        raise PlannerError(
+            f"{what} '{name}' is registered more than once: "
+            + "; ".join(f"{ep.value}" for ep in found),
+            fix="uninstall one of the distributions or rename its entry point",
+        )
+    return _import(found[0].value, f"{what} '{name}'")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -115,7 +196,9 @@ def resolve(kind: str, name: str) -> type:
     """The planner class named ``name``: an installed id, or ``module:Class``."""
     _check_kind(kind)
     if ":" in name:
-        return _checked_class(_import(name, f"{kind} planner '{name}'"), kind, name)
+        what = f"{kind} planner '{name}'"
+        check_import(name, what=what)
+        return _checked_class(_import(name, what), kind, name)
     return spec(kind, name).load()
 
 

@@ -8,50 +8,54 @@ from typing import Any
 
 import numpy as np
 
+from .. import limits
 from ..errors import ScenarioError, did_you_mean
 from ..negotiation import LAWS
 from ..yamlio import Located, line_of, load_yaml
+from . import fields
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent.parent
+
+
+_F = fields.SCENARIO
 
 
 @dataclasses.dataclass(frozen=True)
 class EnergyCosts:
     """Battery percent per tick moving a full step, per tick standing, per comm round."""
 
-    move: float = 0.1
-    idle: float = 0.04
-    comm_round: float = 0.01
-    critical: float = 0.0
+    move: float = _F["energy.move"].default
+    idle: float = _F["energy.idle"].default
+    comm_round: float = _F["energy.comm_round"].default
+    critical: float = _F["energy.critical"].default
     """At or below this battery the basic need is unmet: stop taking tasks, recharge."""
-    resume: float = 90.0
+    resume: float = _F["energy.resume"].default
     """A recharging robot goes back to work at this battery."""
-    charge_rate: float = 0.5
+    charge_rate: float = _F["energy.charge_rate"].default
     """Percent per tick gained at a charging station."""
 
 
 @dataclasses.dataclass(frozen=True)
 class Charger:
     position: tuple[float, float]
-    radius: float = 40.0
+    radius: float = _F["chargers.radius"].default
 
 
 @dataclasses.dataclass(frozen=True)
 class CommSettings:
-    range: float = 1500.0
-    loss: float = 0.0
-    max_rounds: int = 50
-    patience: int = 3
-    heartbeat_timeout: int = 3
+    range: float = _F["comm.range"].default
+    loss: float = _F["comm.loss"].default
+    max_rounds: int = _F["comm.max_rounds"].default
+    patience: int = _F["comm.patience"].default
+    heartbeat_timeout: int = _F["comm.heartbeat_timeout"].default
     """Ticks of missed heartbeats after which the others notice a robot is gone."""
 
 
 @dataclasses.dataclass(frozen=True)
 class NegotiationSettings:
-    battery_resolution: float = 1.0
-    max_attempts: int = 6
-    rounds_per_tick: int = 16
-    stall_patience: int = 20
+    battery_resolution: float = _F["negotiation.battery_resolution"].default
+    rounds_per_tick: int = _F["negotiation.rounds_per_tick"].default
+    stall_patience: int = _F["negotiation.stall_patience"].default
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,25 +113,12 @@ DEFAULT_PLANNERS = {
     "routing": "priority-stop-go",
 }
 
-_TOP_KEYS = {
-    "name",
-    "description",
-    "seed",
-    "tick_limit",
-    "law",
-    "task_order",
-    "tree",
-    "planners",
-    "planner_params",
-    "world",
-    "robots",
-    "tasks",
-    "energy",
-    "comm",
-    "negotiation",
-    "failures",
-    "chargers",
-}
+Where = tuple[str | int, ...]
+
+
+def _key(where: Where) -> str:
+    """``("tasks", 2, "radius")`` to the table's row name ``tasks.radius``."""
+    return ".".join(str(p) for p in where if not isinstance(p, int))
 
 
 class _Reader:
@@ -137,13 +128,17 @@ class _Reader:
         self.path = path
         self.lines = lines
 
-    def fail(self, where: tuple[str | int, ...], problem: str, fix: str) -> ScenarioError:
+    def fail(self, where: Where, problem: str, fix: str) -> ScenarioError:
         place = ".".join(str(p) for p in where) if where else None
         return ScenarioError(
             problem, file=self.path, line=line_of(self.lines, where), place=place, fix=fix
         )
 
-    def mapping(self, value: Any, where: tuple[str | int, ...], allowed: set[str]) -> dict:
+    def failer(self, where: Where) -> fields.Fail:
+        return lambda problem, fix: self.fail(where, problem, fix)
+
+    def mapping(self, value: Any, where: Where, allowed: Any = None) -> dict:
+        """A mapping whose keys are the table's fields under ``where`` (or ``allowed``)."""
         if value is None:
             return {}
         if not isinstance(value, dict):
@@ -152,42 +147,38 @@ class _Reader:
                 f"expected a mapping, got {type(value).__name__}",
                 "write 'key: value' lines under it",
             )
+        known = set(fields.section(_key(where)) if allowed is None else allowed)
         for key in value:
-            if key not in allowed:
+            if key not in known:
                 raise self.fail(
-                    (*where, key), f"unknown field '{key}'", did_you_mean(str(key), allowed)
+                    (*where, key), f"unknown field '{key}'", did_you_mean(str(key), known)
                 )
         return value
 
-    def number(
-        self,
-        value: Any,
-        where: tuple[str | int, ...],
-        *,
-        lo: float | None = None,
-        hi: float | None = None,
-        integer: bool = False,
-        strict_lo: bool = False,
-    ) -> Any:
-        kind = "an integer" if integer else "a number"
-        if (
-            isinstance(value, bool)
-            or not isinstance(value, (int, float))
-            or (integer and not isinstance(value, int))
-        ):
-            raise self.fail(where, f"expected {kind}, got {value!r}", f"write {kind}")
-        bad_lo = lo is not None and (value <= lo if strict_lo else value < lo)
-        if bad_lo or (hi is not None and value > hi):
-            rng = f"{'>' if strict_lo else '>='} {lo}" if lo is not None else ""
-            if hi is not None:
-                rng += (" and " if rng else "") + f"<= {hi}"
-            raise self.fail(where, f"{value!r} is out of range", f"use a value {rng}")
-        return int(value) if integer else float(value)
+    def field(self, m: dict, where: Where, name: str) -> Any:
+        """Field ``name`` of mapping ``m`` at ``where``, checked against its table row."""
+        at = (*where, name)
+        return fields.check(_key(at), m.get(name), self.failer(at))
 
-    def point(self, value: Any, where: tuple[str | int, ...]) -> tuple[float, float]:
+    def number(self, value: Any, where: Where, **bounds: Any) -> Any:
+        return fields.number(value, self.failer(where), **bounds)
+
+    def point(self, value: Any, where: Where) -> tuple[float, float]:
         if not isinstance(value, (list, tuple)) or len(value) != 2:
             raise self.fail(where, f"expected a point [x, y], got {value!r}", "write [x, y]")
         return (self.number(value[0], (*where, 0)), self.number(value[1], (*where, 1)))
+
+    def on_canvas(
+        self, where: Where, what: str, p: tuple[float, float], r: float, w: float, h: float
+    ) -> None:
+        """The centre of a robot, task or charger lies on the canvas (its disc may overhang)."""
+        x, y = p
+        if not (r <= x <= w - r and r <= y <= h - r):
+            raise self.fail(
+                where,
+                f"{what} at ({x:g}, {y:g}) is not on the {w:g} x {h:g} canvas",
+                f"keep x in [{r:g}, {w - r:g}] and y in [{r:g}, {h - r:g}], or enlarge 'world'",
+            )
 
 
 def load_scenario(
@@ -202,6 +193,19 @@ def load_scenario(
     return build_scenario(data, lines=lines, path=str(path), law=law, seed=seed, planners=planners)
 
 
+def check_seed(value: Any, *, place: str = "--seed") -> int:
+    """A seed given outside a file (the command line): a non-negative integer."""
+    text = str(value).strip()
+    ok = isinstance(value, int) and not isinstance(value, bool)
+    if isinstance(value, str) and text.isdigit():
+        value, ok = int(text), True
+    if not ok or value < 0 or value > _F["seed"].hi:
+        raise ScenarioError(
+            f"{value!r} is not a non-negative integer", place=place, fix="write e.g. --seed 7"
+        )
+    return int(value)
+
+
 def build_scenario(
     data: Any,
     *,
@@ -211,30 +215,43 @@ def build_scenario(
     seed: int | None = None,
     planners: dict[str, str] | None = None,
 ) -> Scenario:
+    """Validate scenario data (a parsed file); ``law``, ``seed``, ``planners`` override it.
+
+    Overrides come from the command line or a sweep and are blamed on ``--law``, ``--seed``
+    and ``--planner``, not on a line of the file."""
     r = _Reader(path, lines or {})
-    top = r.mapping(data, (), _TOP_KEYS)
+    top = r.mapping(data, ())
     if not top:
         raise r.fail((), "the scenario is empty", "see scenarios/static.yaml for a template")
     name = str(top.get("name", Path(path).stem if path else "scenario"))
-    seed_value = (
-        seed if seed is not None else r.number(top.get("seed", 0), ("seed",), lo=0, integer=True)
-    )
-    tick_limit = r.number(top.get("tick_limit", 5000), ("tick_limit",), lo=1, integer=True)
-    law_value = law if law is not None else str(top.get("law", "T+Low_E"))
-    if law_value not in LAWS:
-        where = ("law",) if law is None else ()
-        raise r.fail(where, f"unknown priority law '{law_value}'", did_you_mean(law_value, LAWS))
-    tree = str(top.get("tree", "trees/sass.yaml"))
+    seed_value = check_seed(seed) if seed is not None else r.field(top, (), "seed")
+    tick_limit = r.field(top, (), "tick_limit")
+    if law is not None:
+        if law not in LAWS:
+            raise ScenarioError(
+                f"unknown priority law '{law}'", place="--law", fix=did_you_mean(law, LAWS)
+            )
+        law_value = law
+    else:
+        law_value = r.field(top, (), "law")
+    tree = r.field(top, (), "tree")
 
     planner_map = dict(DEFAULT_PLANNERS)
     file_planners = r.mapping(top.get("planners"), ("planners",), set(DEFAULT_PLANNERS))
+    for kind, value in file_planners.items():
+        if not isinstance(value, str) or not value:
+            raise r.fail(
+                ("planners", kind),
+                f"expected a planner id, got {value!r}",
+                "see `sass planners list`",
+            )
     planner_map.update({k: str(v) for k, v in file_planners.items()})
     if planners:
-        for kind in planners:
+        for kind, value in planners.items():
             if kind not in DEFAULT_PLANNERS:
                 raise ScenarioError(
                     f"unknown planner kind '{kind}'",
-                    file=path,
+                    place=f"--planner {kind}={value}",
                     fix=did_you_mean(kind, DEFAULT_PLANNERS),
                 )
         planner_map.update(planners)
@@ -252,102 +269,56 @@ def build_scenario(
     swapped = {k for k in planner_map if planner_map[k] != file_names[k]}
     _check_planners(r, planner_map, planner_params, swapped=swapped)
 
-    world = r.mapping(top.get("world"), ("world",), {"width", "height", "dt"})
-    width = r.number(world.get("width", 1500.0), ("world", "width"), lo=0, strict_lo=True)
-    height = r.number(world.get("height", 900.0), ("world", "height"), lo=0, strict_lo=True)
-    dt = r.number(world.get("dt", 0.1), ("world", "dt"), lo=0, strict_lo=True)
+    world = r.mapping(top.get("world"), ("world",))
+    width = r.field(world, ("world",), "width")
+    height = r.field(world, ("world",), "height")
+    dt = r.field(world, ("world",), "dt")
 
     rng = np.random.default_rng(seed_value)
-    robots = r.mapping(
-        top.get("robots"),
-        ("robots",),
-        {
-            "count",
-            "positions",
-            "layout",
-            "battery",
-            "radius",
-            "step",
-            "comm_range",
-            "capabilities",
-        },
-    )
+    robots = r.mapping(top.get("robots"), ("robots",))
     if not robots:
         raise r.fail(("robots",), "no robots", "add a 'robots:' section with count and positions")
-    positions = _positions(r, robots, rng, width, height)
+    radius = r.field(robots, ("robots",), "radius")
+    step = r.field(robots, ("robots",), "step")
+    positions = _positions(r, robots, rng, width, height, radius)
     n = positions.shape[0]
-    radius = r.number(robots.get("radius", 10.0), ("robots", "radius"), lo=0, strict_lo=True)
-    step = r.number(robots.get("step", 10.0), ("robots", "step"), lo=0, strict_lo=True)
     batteries = _batteries(r, robots.get("battery"), n, rng)
     caps = _capabilities(r, robots.get("capabilities"), n)
 
-    energy_map = r.mapping(
-        top.get("energy"),
-        ("energy",),
-        {"move", "idle", "comm_round", "critical", "resume", "charge_rate"},
-    )
-    energy = EnergyCosts(
-        **{
-            k: r.number(v, ("energy", k), lo=0, hi=100 if k in ("critical", "resume") else None)
-            for k, v in energy_map.items()
-        }
-    )
+    energy_map = r.mapping(top.get("energy"), ("energy",))
+    energy = EnergyCosts(**{k: r.field(energy_map, ("energy",), k) for k in energy_map})
     if energy.critical > 0 and energy.resume <= energy.critical:
         raise r.fail(
             ("energy", "resume"),
             f"resume {energy.resume:g} is not above critical {energy.critical:g}",
             "a robot must charge past the critical level before it goes back to work",
         )
-    chargers = _chargers(r, top.get("chargers"))
-    comm_map = r.mapping(
-        top.get("comm"), ("comm",), {"range", "loss", "max_rounds", "patience", "heartbeat_timeout"}
-    )
-    comm_range = robots.get("comm_range", comm_map.get("range", 1500.0))
+    chargers = _chargers(r, top.get("chargers"), width, height)
+    comm_map = r.mapping(top.get("comm"), ("comm",))
     comm = CommSettings(
-        range=r.number(
-            comm_range,
-            ("robots", "comm_range") if "comm_range" in robots else ("comm", "range"),
-            lo=0,
-            strict_lo=True,
-        ),
-        loss=r.number(comm_map.get("loss", 0.0), ("comm", "loss"), lo=0, hi=0.99),
-        max_rounds=r.number(
-            comm_map.get("max_rounds", 50), ("comm", "max_rounds"), lo=1, integer=True
-        ),
-        patience=r.number(comm_map.get("patience", 3), ("comm", "patience"), lo=1, integer=True),
-        heartbeat_timeout=r.number(
-            comm_map.get("heartbeat_timeout", 3),
-            ("comm", "heartbeat_timeout"),
-            lo=0,
-            integer=True,
-        ),
+        range=r.field(robots, ("robots",), "comm_range")
+        if "comm_range" in robots
+        else r.field(comm_map, ("comm",), "range"),
+        loss=r.field(comm_map, ("comm",), "loss"),
+        max_rounds=r.field(comm_map, ("comm",), "max_rounds"),
+        patience=r.field(comm_map, ("comm",), "patience"),
+        heartbeat_timeout=r.field(comm_map, ("comm",), "heartbeat_timeout"),
     )
     neg_map = r.mapping(
         top.get("negotiation"),
         ("negotiation",),
-        {"battery_resolution", "max_attempts", "rounds_per_tick", "stall_patience"},
+        {*fields.section("negotiation"), "max_attempts"},
     )
+    if "max_attempts" in neg_map:
+        raise r.fail(
+            ("negotiation", "max_attempts"),
+            "negotiation attempts are set by the tree, not the scenario",
+            "drop it; the tree's Retry nodes have 'params: {num_failures: N}'",
+        )
     negotiation = NegotiationSettings(
-        battery_resolution=r.number(
-            neg_map.get("battery_resolution", 1.0), ("negotiation", "battery_resolution"), lo=0
-        ),
-        max_attempts=r.number(
-            neg_map.get("max_attempts", 6), ("negotiation", "max_attempts"), lo=1, integer=True
-        ),
-        rounds_per_tick=r.number(
-            neg_map.get("rounds_per_tick", 16),
-            ("negotiation", "rounds_per_tick"),
-            lo=2,
-            integer=True,
-        ),
-        stall_patience=r.number(
-            neg_map.get("stall_patience", 20),
-            ("negotiation", "stall_patience"),
-            lo=0,
-            integer=True,
-        ),
+        **{k: r.field(neg_map, ("negotiation",), k) for k in fields.section("negotiation")}
     )
-    tasks = _tasks(r, top.get("tasks"), top.get("task_order"))
+    tasks = _tasks(r, top.get("tasks"), top.get("task_order"), width, height)
     _check_feasible(r, tasks, n, caps)
     failures = _failures(r, top.get("failures"), n)
     return Scenario(
@@ -394,7 +365,7 @@ def _check_planners(
                 _check_planners(r, {kind: name}, params, swapped=swapped)
                 continue
             if kind in params and kind not in swapped:
-                where: tuple[str | int, ...] = ("planner_params", kind)
+                where: Where = ("planner_params", kind)
             elif kind in swapped:
                 raise ScenarioError(
                     exc.problem, place=f"--planner {kind}={name}", fix=exc.fix
@@ -404,13 +375,37 @@ def _check_planners(
             raise r.fail(where, exc.problem, exc.fix or "see `sass planners list`") from None
 
 
+def _robot_estimate(count: int) -> str:
+    gb = count * ROBOT_BYTES / 1e9
+    return f"about {gb:.3g} GB for their trees alone"
+
+
+ROBOT_BYTES = 190_000
+"""Memory one robot's tree and state take (measured on r100-t5; see docs/security.md)."""
+
+
+def _check_count(r: _Reader, count: int, where: Where) -> None:
+    if count > limits.MAX_ROBOTS:
+        raise r.fail(
+            where,
+            f"{count} robots need {_robot_estimate(count)}",
+            f"the limit is {limits.MAX_ROBOTS} robots",
+        )
+
+
 def _positions(
-    r: _Reader, robots: dict, rng: np.random.Generator, width: float, height: float
+    r: _Reader,
+    robots: dict,
+    rng: np.random.Generator,
+    width: float,
+    height: float,
+    radius: float,
 ) -> np.ndarray:
     count = robots.get("count")
     if count is not None:
-        count = r.number(count, ("robots", "count"), lo=1, integer=True)
-    radius = float(robots.get("radius", 10.0))
+        if isinstance(count, int) and not isinstance(count, bool):
+            _check_count(r, count, ("robots", "count"))
+        count = r.field(robots, ("robots",), "count")
     if "positions" in robots:
         raw = robots["positions"]
         if not isinstance(raw, list) or not raw:
@@ -419,6 +414,7 @@ def _positions(
                 "expected a list of [x, y] points",
                 "write one [x, y] per robot",
             )
+        _check_count(r, len(raw), ("robots", "positions"))
         pts = np.array([r.point(p, ("robots", "positions", i)) for i, p in enumerate(raw)])
         if count is not None and count != len(pts):
             raise r.fail(
@@ -426,25 +422,38 @@ def _positions(
                 f"count is {count} but {len(pts)} positions are given",
                 "make them agree or drop 'count'",
             )
+        for i, p in enumerate(pts):
+            r.on_canvas(("robots", "positions", i), f"robot {i + 1}", tuple(p), 0.0, width, height)
     elif "layout" in robots:
+        where: Where = ("robots", "layout", "random")
         lay = r.mapping(robots["layout"], ("robots", "layout"), {"random"})
-        box = r.mapping(lay.get("random"), ("robots", "layout", "random"), {"x", "y", "spacing"})
+        box = r.mapping(lay.get("random"), where, {"x", "y", "spacing"})
         if count is None:
             raise r.fail(
                 ("robots", "count"),
                 "a random layout needs a robot count",
                 "add 'count: N' under robots",
             )
-        xr = box.get("x", [radius, width - radius])
-        yr = box.get("y", [radius, height - radius])
-        lo = np.array(
-            [
-                r.point(xr, ("robots", "layout", "random", "x"))[0],
-                r.point(yr, ("robots", "layout", "random", "y"))[0],
-            ]
-        )
-        hi = np.array([float(xr[1]), float(yr[1])])
-        spacing = float(box.get("spacing", 3 * radius))
+        xr = r.point(box.get("x", [radius, width - radius]), (*where, "x"))
+        yr = r.point(box.get("y", [radius, height - radius]), (*where, "y"))
+        for axis, (a, b), top in (("x", xr, width), ("y", yr, height)):
+            if not (radius <= a <= b <= top - radius):
+                raise r.fail(
+                    (*where, axis),
+                    f"layout range [{a:g}, {b:g}] is not an interval on the canvas",
+                    f"use radius <= lo <= hi <= {top:g} - radius",
+                )
+        lo = np.array([xr[0], yr[0]])
+        hi = np.array([xr[1], yr[1]])
+        spacing = 3 * radius if box.get("spacing") is None else r.field(box, where, "spacing")
+        room = _room(hi - lo, spacing)
+        if count > room:
+            raise r.fail(
+                ("robots", "layout"),
+                f"cannot place {count} robots {spacing:g} apart in the layout box: there is "
+                f"room for at most {room}",
+                "enlarge the box, lower 'spacing' or the count",
+            )
         placed = _poisson_layout(rng, count, lo, hi, spacing)
         if placed is None:
             raise r.fail(
@@ -472,6 +481,13 @@ def _positions(
     return pts
 
 
+def _room(size: np.ndarray, spacing: float) -> int:
+    """An upper bound on points ``spacing`` apart in a box: discs of diameter ``spacing``
+    around them fit in the box grown by ``spacing / 2``, at most at hexagonal density."""
+    w, h = (float(v) + spacing for v in size)
+    return int(0.9069 * w * h / (np.pi * spacing * spacing / 4)) + 1
+
+
 def _poisson_layout(
     rng: np.random.Generator, count: int, lo: np.ndarray, hi: np.ndarray, spacing: float
 ) -> np.ndarray | None:
@@ -492,7 +508,7 @@ def _poisson_layout(
 
 
 def _batteries(r: _Reader, spec: Any, n: int, rng: np.random.Generator) -> np.ndarray:
-    where: tuple[str | int, ...] = ("robots", "battery")
+    where: Where = ("robots", "battery")
     if spec is None:
         spec = {"distribution": "normal", "mean": 90.0, "std": 10.0}
     if isinstance(spec, list):
@@ -501,34 +517,28 @@ def _batteries(r: _Reader, spec: Any, n: int, rng: np.random.Generator) -> np.nd
                 where, f"{len(spec)} battery values for {n} robots", "give one value per robot"
             )
         vals = np.array([r.number(v, (*where, i)) for i, v in enumerate(spec)])
+        for i, v in enumerate(vals):
+            if not 0 < v <= 100:
+                raise r.fail(
+                    where,
+                    f"robot {i + 1} battery {v:g} is outside (0, 100]",
+                    "batteries are percentages above 0 and at most 100",
+                )
     else:
         m = r.mapping(spec, where, {"distribution", "mean", "std", "value"})
-        dist = m.get("distribution", "normal")
+        dist = r.field(m, where, "distribution")
         if dist == "constant":
-            vals = np.full(n, r.number(m.get("value", 100.0), (*where, "value")))
-        elif dist == "normal":
-            mean = r.number(m.get("mean", 90.0), (*where, "mean"))
-            std = r.number(m.get("std", 10.0), (*where, "std"), lo=0)
+            vals = np.full(n, r.field(m, where, "value"))
+        else:
+            mean = r.field(m, where, "mean")
+            std = r.field(m, where, "std")
             vals = rng.normal(mean, std, n)
             vals = np.clip(vals, 1.0, 100.0)
-        else:
-            raise r.fail(
-                (*where, "distribution"),
-                f"unknown distribution '{dist}'",
-                did_you_mean(str(dist), ["normal", "constant"]),
-            )
-    for i, v in enumerate(vals):
-        if not 0 < v <= 100:
-            raise r.fail(
-                where,
-                f"robot {i + 1} battery {v:g} is outside (0, 100]",
-                "batteries are percentages above 0 and at most 100",
-            )
     return vals.astype(float)
 
 
 def _capabilities(r: _Reader, spec: Any, n: int) -> tuple[frozenset[str], ...]:
-    where: tuple[str | int, ...] = ("robots", "capabilities")
+    where: Where = ("robots", "capabilities")
     if spec is None:
         return tuple(frozenset() for _ in range(n))
     if not isinstance(spec, list) or len(spec) != n:
@@ -547,85 +557,124 @@ def _capabilities(r: _Reader, spec: Any, n: int) -> tuple[frozenset[str], ...]:
     return tuple(out)
 
 
-def _tasks(r: _Reader, spec: Any, order: Any) -> tuple[TaskSpec, ...]:
+def _tasks(r: _Reader, spec: Any, order: Any, width: float, height: float) -> tuple[TaskSpec, ...]:
     if not isinstance(spec, list) or not spec:
         raise r.fail(("tasks",), "no tasks", "add a 'tasks:' list with at least one task")
-    fields = {
-        "id",
-        "center",
-        "radius",
-        "duration",
-        "min_robots",
-        "priority",
-        "capabilities",
-        "release",
-    }
+    if len(spec) > limits.MAX_TASKS:
+        raise r.fail(("tasks",), f"{len(spec)} tasks", f"the limit is {limits.MAX_TASKS} tasks")
     tasks = []
     ids: set[int] = set()
     for i, t in enumerate(spec):
-        w: tuple[str | int, ...] = ("tasks", i)
-        m = r.mapping(t, w, fields)
-        tid = r.number(m.get("id", i + 1), (*w, "id"), lo=1, integer=True)
+        w: Where = ("tasks", i)
+        m = r.mapping(t, w, fields.section("tasks"))
+        tid = r.field({"id": m.get("id", i + 1)}, w, "id")
         if tid in ids:
             raise r.fail((*w, "id"), f"duplicate task id {tid}", "give each task its own id")
         ids.add(tid)
         if "center" not in m:
             raise r.fail(w, "task without a centre", "add 'center: [x, y]'")
-        rel = m.get("release", {"tick": 0})
-        relm = r.mapping(rel, (*w, "release"), {"tick", "after"})
-        rel_tick = relm.get("tick")
-        rel_after = relm.get("after")
-        if rel_tick is None and rel_after is None:
+        relm = r.mapping(m.get("release", {"tick": 0}), (*w, "release"))
+        if relm.get("tick") is None and relm.get("after") is None:
             raise r.fail(
                 (*w, "release"),
                 "empty release rule",
                 "write 'release: {tick: N}' or 'release: {after: TASK_ID}'",
             )
         caps = m.get("capabilities", [])
-        if not isinstance(caps, list):
+        if not isinstance(caps, list) or not all(isinstance(c, str) for c in caps):
             raise r.fail((*w, "capabilities"), "expected a list of names", "write [lift]")
+        center = r.point(m["center"], (*w, "center"))
+        radius = r.field(m, w, "radius")
+        r.on_canvas((*w, "center"), f"task {tid}", center, 0.0, width, height)
         tasks.append(
             TaskSpec(
                 id=tid,
-                center=r.point(m["center"], (*w, "center")),
-                radius=r.number(m.get("radius", 100.0), (*w, "radius"), lo=0, strict_lo=True),
-                duration=r.number(m.get("duration", 100), (*w, "duration"), lo=0, integer=True),
-                min_robots=r.number(m.get("min_robots", 1), (*w, "min_robots"), lo=1, integer=True),
-                priority=r.number(m.get("priority", tid), (*w, "priority"), lo=0, integer=True),
+                center=center,
+                radius=radius,
+                duration=r.field(m, w, "duration"),
+                min_robots=r.field(m, w, "min_robots"),
+                priority=r.field({"priority": m.get("priority", tid)}, w, "priority"),
                 capabilities=frozenset(str(c) for c in caps),
-                release_tick=None
-                if rel_tick is None
-                else r.number(rel_tick, (*w, "release", "tick"), lo=0, integer=True),
-                release_after=None
-                if rel_after is None
-                else r.number(rel_after, (*w, "release", "after"), lo=1, integer=True),
+                release_tick=r.field(relm, (*w, "release"), "tick"),
+                release_after=r.field(relm, (*w, "release"), "after"),
             )
         )
-    for i, t in enumerate(tasks):
-        if t.release_after is not None and t.release_after not in ids:
+    _check_task_discs(r, tasks)
+    _check_releases(r, tasks, ids)
+    if order is not None:
+        rank = _task_order(r, order, ids)
+        tasks = [dataclasses.replace(t, priority=rank[t.id]) for t in tasks]
+    return tuple(tasks)
+
+
+def _check_task_discs(r: _Reader, tasks: list[TaskSpec]) -> None:
+    from ..geometry import overlaps
+
+    centers = np.array([t.center for t in tasks])
+    radii = np.array([t.radius for t in tasks])
+    bad = overlaps(centers, radii)
+    if len(bad):
+        i, j = sorted(int(v) for v in bad[0])
+        raise r.fail(
+            ("tasks", j, "center"),
+            f"the discs of tasks {tasks[i].id} and {tasks[j].id} overlap",
+            "move them apart by at least the sum of their radii",
+        )
+
+
+def _check_releases(r: _Reader, tasks: list[TaskSpec], ids: set[int]) -> None:
+    after = {t.id: t.release_after for t in tasks if t.release_after is not None}
+    index = {t.id: i for i, t in enumerate(tasks)}
+    for t in tasks:
+        if t.release_after is None:
+            continue
+        at = ("tasks", index[t.id], "release", "after")
+        if t.release_after not in ids:
             raise r.fail(
-                ("tasks", i, "release", "after"),
+                at,
                 f"task {t.id} waits for unknown task {t.release_after}",
                 f"known task ids: {sorted(ids)}",
             )
         if t.release_after == t.id:
+            raise r.fail(at, "a task cannot wait for itself", "name another task")
+        chain = [t.id]
+        nxt: int | None = t.release_after
+        while nxt is not None and nxt not in chain:
+            chain.append(nxt)
+            nxt = after.get(nxt)
+        if nxt == t.id:
+            cycle = " -> ".join(str(c) for c in [*chain, t.id])
             raise r.fail(
-                ("tasks", i, "release", "after"),
-                "a task cannot wait for itself",
-                "name another task",
+                at,
+                f"release dependencies form a cycle: {cycle}; no task of it would ever appear",
+                "let one of them start at a tick: 'release: {tick: N}'",
             )
-    if order is not None:
-        text = str(order)
-        digits = [int(c) for c in text if c.isdigit()]
-        if sorted(digits) != sorted(ids):
-            raise r.fail(
-                ("task_order",),
-                f"task order '{text}' is not a permutation of the task ids {sorted(ids)}",
-                "list every task id once, e.g. '231'",
-            )
-        rank = {tid: k + 1 for k, tid in enumerate(digits)}
-        tasks = [dataclasses.replace(t, priority=rank[t.id]) for t in tasks]
-    return tuple(tasks)
+
+
+def _task_order(r: _Reader, order: Any, ids: set[int]) -> dict[int, int]:
+    """``'231'`` (one digit per task) or ``[2, 3, 1]``: task id to its new priority."""
+    where: Where = ("task_order",)
+    if isinstance(order, int) and not isinstance(order, bool):
+        order = str(order)
+    if isinstance(order, str) and order.isdigit():
+        listed = [int(c) for c in order]
+    elif isinstance(order, list) and all(
+        isinstance(v, int) and not isinstance(v, bool) for v in order
+    ):
+        listed = list(order)
+    else:
+        raise r.fail(
+            where,
+            f"task order {order!r} is not a list of task ids",
+            "write the ids in order, e.g. '231' or [2, 3, 1]",
+        )
+    if sorted(listed) != sorted(ids):
+        raise r.fail(
+            where,
+            f"task order {order!r} is not a permutation of the task ids {sorted(ids)}",
+            "list every task id once, e.g. '231'",
+        )
+    return {tid: k + 1 for k, tid in enumerate(listed)}
 
 
 def _check_feasible(
@@ -657,24 +706,21 @@ def _check_feasible(
         )
 
 
-def _chargers(r: _Reader, spec: Any) -> tuple[Charger, ...]:
+def _chargers(r: _Reader, spec: Any, width: float, height: float) -> tuple[Charger, ...]:
     if spec is None:
         return ()
     if not isinstance(spec, list):
         raise r.fail(("chargers",), "expected a list", "write [{position: [x, y], radius: 40}]")
     out = []
     for i, c in enumerate(spec):
-        m = r.mapping(c, ("chargers", i), {"position", "radius"})
+        w: Where = ("chargers", i)
+        m = r.mapping(c, w, fields.section("chargers"))
         if "position" not in m:
-            raise r.fail(("chargers", i), "a charger needs a position", "add position: [x, y]")
-        out.append(
-            Charger(
-                position=r.point(m["position"], ("chargers", i, "position")),
-                radius=r.number(
-                    m.get("radius", 40.0), ("chargers", i, "radius"), lo=0, strict_lo=True
-                ),
-            )
-        )
+            raise r.fail(w, "a charger needs a position", "add position: [x, y]")
+        position = r.point(m["position"], (*w, "position"))
+        radius = r.field(m, w, "radius")
+        r.on_canvas((*w, "position"), f"charger {i + 1}", position, 0.0, width, height)
+        out.append(Charger(position=position, radius=radius))
     return tuple(out)
 
 
@@ -685,13 +731,15 @@ def _failures(r: _Reader, spec: Any, n: int) -> tuple[Failure, ...]:
         raise r.fail(("failures",), "expected a list", "write [{robot: 7, tick: 120}]")
     out = []
     for i, f in enumerate(spec):
-        m = r.mapping(f, ("failures", i), {"robot", "tick"})
-        out.append(
-            Failure(
-                robot=r.number(m.get("robot"), ("failures", i, "robot"), lo=1, hi=n, integer=True),
-                tick=r.number(m.get("tick"), ("failures", i, "tick"), lo=0, integer=True),
-            )
-        )
+        w: Where = ("failures", i)
+        m = r.mapping(f, w, fields.section("failures"))
+        for key in ("robot", "tick"):
+            if key not in m:
+                raise r.fail(w, f"a failure needs '{key}'", "write {robot: 7, tick: 120}")
+        robot = r.field(m, w, "robot")
+        if robot > n:
+            raise r.fail((*w, "robot"), f"no robot {robot}: the scenario has {n}", f"use 1..{n}")
+        out.append(Failure(robot=robot, tick=r.field(m, w, "tick")))
     return tuple(out)
 
 

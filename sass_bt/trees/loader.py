@@ -15,6 +15,7 @@ from typing import Any
 import yaml
 from py_trees.ports import PortInformation
 
+from .. import limits
 from ..behaviours.needs import LEVELS
 from ..errors import SassError, TreeError, did_you_mean
 from ..yamlio import Located, line_of, load_yaml
@@ -35,6 +36,7 @@ from .model import (
     node_types,
     param_problem,
     planner_kind,
+    script_keys,
 )
 
 __all__ = [
@@ -132,7 +134,7 @@ def check_tree_file(
         ]
     except SassError as exc:
         place, problem = None, exc.problem
-        if exc.line is not None:
+        if exc.line is not None and problem.startswith("YAML syntax error"):
             try:
                 text = Path(path).read_text(encoding="utf-8")
             except OSError:
@@ -267,6 +269,10 @@ def _parse_document(data: Any, chk: _Checker, including: tuple[str, ...]) -> Tre
         sources=_sources(base, set(bodies)),
     )
     _check_recursion(doc, chk, local=set(bodies))
+    if not chk.errors:
+        _check_size(doc, chk)
+    if not chk.errors:
+        _check_keys(doc, chk)
     return doc
 
 
@@ -592,7 +598,18 @@ class _Context:
                 )
                 continue
             kind = planner_kind(ntype, cls) if port == "planner" else None
-            if kind and isinstance(value, str) and value and ":" not in value:
+            if kind and isinstance(value, str) and ":" in value:
+                from ..planning import registry
+
+                module = value.partition(":")[0].strip()
+                if not registry.import_allowed(module):
+                    chk.error(
+                        at,
+                        path,
+                        f"{kind} planner '{value}': importing module '{module}' is not allowed",
+                        f"install it as an entry point, or allow it: --allow-import {module}",
+                    )
+            elif kind and isinstance(value, str) and value:
                 known = self._planners(kind)
                 if known and value not in known:
                     chk.error(
@@ -749,6 +766,85 @@ def _check_recursion(doc: TreeDocument, chk: _Checker, *, local: set[str] | None
             visit(tree, (tree,))
 
 
+def _check_size(doc: TreeDocument, chk: _Checker) -> None:
+    """Subtrees used many times over can expand exponentially: bound the expanded tree."""
+    sizes: dict[str, int] = {}
+
+    def size(node: NodeSpec) -> int:
+        if node.type == "SubTree":
+            return 1 + tree_size(node.tree or "")
+        return 1 + sum(size(c) for c in node.children)
+
+    def tree_size(name: str) -> int:
+        if name not in sizes:
+            root = doc.trees.get(name)
+            sizes[name] = 0 if root is None else min(size(root), limits.MAX_TREE_NODES + 1)
+        return sizes[name]
+
+    for name in doc.trees:
+        if tree_size(name) > limits.MAX_TREE_NODES:
+            chk.error(
+                ("trees", name),
+                name,
+                f"the tree expands to more than {limits.MAX_TREE_NODES} nodes with its subtrees",
+                f"the limit is {limits.MAX_TREE_NODES} nodes; use fewer nested subtrees",
+            )
+            return
+
+
+def _check_keys(doc: TreeDocument, chk: _Checker) -> None:
+    """A blackboard key read by a node but written by no node (a typo such as
+    ``{needs/safty}``) is an error at the node that reads it.
+
+    The main tree is expanded with every subtree it uses; its declared ``in``/``inout``
+    ports count as written (whoever runs it provides them)."""
+    from .build import Const, expand
+
+    types = node_types()
+    reported: set[tuple[str, str]] = set()
+    for tname in [doc.main] if doc.main in doc.trees else []:
+        inst = expand(doc, tree=tname)
+        written = {
+            f"/{port}"
+            for port, text in doc.ports.get(tname, {}).items()
+            if not text.startswith("out")
+        }
+        reads: list[tuple[str, str, NodeSpec]] = []
+        for node in inst.iterate():
+            cls = types.get(node.spec.type)
+            if node.spec.type == "SubTree" or cls is None or not is_ports_class(cls):
+                continue
+            ns = node.namespace.rstrip("/")
+            # a built-in's scripts may assign any key they name (``x := 1``)
+            written.update(f"{ns}/{k}" for k in script_keys(node.spec.params))
+            for port in cls.OUTPUT_PORTS:  # type: ignore[attr-defined]
+                bound = node.bindings.get(port, f"{ns}/{port}")
+                if not isinstance(bound, Const):
+                    written.add(bound)
+            for port in cls.INPUT_PORTS:  # type: ignore[attr-defined]
+                read = node.bindings.get(port)
+                if isinstance(read, str) and is_reference(node.spec.ports.get(port)):
+                    reads.append((read, port, node.spec))
+        for key, port, spec in reads:
+            if key in written or (spec.path, port) in reported:
+                continue
+            reported.add((spec.path, port))
+            name = str(spec.ports[port])[1:-1]
+            chk.error(
+                None,
+                spec.path,
+                f"blackboard key '{name}' (port '{port}') is read but never written",
+                did_you_mean(name, _tails(written, name)) if written else "no node writes a key",
+                line=spec.line,
+            )
+
+
+def _tails(keys: set[str], name: str) -> list[str]:
+    """The written keys as a file would write them: their last parts, as deep as ``name``."""
+    depth = name.count("/") + 1
+    return sorted({"/".join(k.strip("/").split("/")[-depth:]) for k in keys})
+
+
 def _subtree_nodes(node: NodeSpec) -> Iterator[NodeSpec]:
     if node.type == "SubTree":
         yield node
@@ -763,6 +859,8 @@ def _syntax_context(text: str) -> str:
     """Where the construct that a YAML syntax error broke began, e.g. an unclosed ``{``."""
     try:
         yaml.compose(text, Loader=yaml.SafeLoader)
+    except RecursionError:
+        pass
     except yaml.MarkedYAMLError as exc:
         mark = exc.context_mark
         if exc.context and mark is not None:

@@ -23,10 +23,9 @@ from pathlib import Path
 from typing import Any
 from xml.parsers import expat
 
-import yaml
-
-from ..errors import TreeError
-from ..yamlio import Located
+from .. import limits
+from ..errors import SassError, TreeError
+from ..yamlio import Located, parse_yaml
 from . import catalogue, loader
 from .model import (
     CONTROL_PARAMS,
@@ -312,6 +311,13 @@ def _parse(text: str, path: str) -> tuple[_X, str]:
     head = [""]
 
     def start(tag: str, attrib: dict[str, str]) -> None:
+        if len(stack) >= limits.MAX_DEPTH:  # the conversion below recurses once per level
+            raise TreeError(
+                f"elements nested more than {limits.MAX_DEPTH} levels deep",
+                file=path,
+                line=parser.CurrentLineNumber,
+                fix=f"the limit is {limits.MAX_DEPTH} levels",
+            )
         node = _X(tag, attrib, parser.CurrentLineNumber, pending[0])
         pending[0] = ""
         (stack[-1].children if stack else top).append(node)
@@ -514,8 +520,8 @@ def _literal(value: str, port: catalogue.PortDoc | None) -> Any:
         return value
     if port is None:  # a SubTree remap: the type is the subtree's business
         try:
-            parsed = yaml.safe_load(value)
-        except yaml.YAMLError:
+            parsed, _ = parse_yaml(value, path="<attribute>")  # bounded, plain values only
+        except SassError:
             return value
         return parsed if isinstance(parsed, (bool, int, float)) else value
     return value
