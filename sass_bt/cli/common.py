@@ -20,8 +20,9 @@ def _planner_overrides(values: Sequence[str] | None) -> dict[str, str]:
     return out
 
 
-def format_summary(s: dict[str, Any]) -> str:
-    """The end-of-run table."""
+def format_summary(s: dict[str, Any], *, dt: float | None = None) -> str:
+    """The end-of-run table; ``dt`` (the scenario's ``world.dt``, seconds a tick stands
+    for) adds the mission time in seconds."""
     c, e, comm = s["conflicts"], s["energy"], s["comm"]
     dist = s["distance"]["per_robot"]
     rows = [
@@ -29,7 +30,9 @@ def format_summary(s: dict[str, Any]) -> str:
         ("planners", ", ".join(f"{k}={v}" for k, v in s["planners"].items())),
         (
             "status",
-            f"{s['status']} after {s['ticks']} ticks, "
+            f"{s['status']} after {s['ticks']} ticks"
+            + (f" ({s['ticks'] * dt:g} s)" if dt is not None else "")
+            + ", "
             f"{s['tasks_completed']}/{s['tasks_total']} tasks completed",
         ),
         (
