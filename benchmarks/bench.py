@@ -50,9 +50,9 @@ def _count_tree_ticks(counter: dict[str, float]) -> Any:
 
     def wrap(original: Any) -> Any:
         def counted(self: Any) -> None:
-            t = time.perf_counter()
+            t = _cpu()
             original(self)
-            counter["s"] += time.perf_counter() - t
+            counter["s"] += _cpu() - t
             counter["n"] += 1
 
         return counted
