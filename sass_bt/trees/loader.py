@@ -812,11 +812,11 @@ def _check_keys(doc: TreeDocument, chk: _Checker) -> None:
         reads: list[tuple[str, str, NodeSpec]] = []
         for node in inst.iterate():
             cls = types.get(node.spec.type)
-            if node.spec.type == "SubTree" or cls is None or not is_ports_class(cls):
-                continue
             ns = node.namespace.rstrip("/")
             # a built-in's scripts may assign any key they name (``x := 1``)
             written.update(f"{ns}/{k}" for k in script_keys(node.spec.params))
+            if node.spec.type == "SubTree" or cls is None or not is_ports_class(cls):
+                continue
             for port in cls.OUTPUT_PORTS:  # type: ignore[attr-defined]
                 bound = node.bindings.get(port, f"{ns}/{port}")
                 if not isinstance(bound, Const):
