@@ -146,6 +146,7 @@ def cmd_render(args: argparse.Namespace) -> int:
         )
     doc = load_any(args.file)
     statuses = None
+    title = None
     if args.run:
         tick = args.tick
         if tick is None:
@@ -154,6 +155,7 @@ def cmd_render(args: argparse.Namespace) -> int:
             changes = entry.get("changes") or [[0]]
             tick = int(changes[-1][0])
         statuses = recorder.load_statuses(args.run, args.robot, tick)
+        title = f"robot {args.robot}, tick {tick} ({Path(args.run).name})"
         paths = {i.path for root in render.roots(doc) for i in root.iterate()}
         if not paths & set(statuses):
             raise TreeError(
@@ -163,7 +165,9 @@ def cmd_render(args: argparse.Namespace) -> int:
             )
     elif args.tick is not None:
         raise SassError("--tick needs --run DIR")
-    out = render.render(doc, fmt, blackboard=args.blackboard, statuses=statuses, engine=args.engine)
+    out = render.render(
+        doc, fmt, blackboard=args.blackboard, statuses=statuses, engine=args.engine, title=title
+    )
     _emit(out, args.output)
     return 0
 

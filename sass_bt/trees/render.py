@@ -5,7 +5,10 @@ subtrees expanded in place (a SubTree node, then the subtree's root below it), t
 the main tree does not use. Literal ports are part of a node's label; ``blackboard=True``
 adds every port's blackboard key and, in the graph formats, the data flow between nodes
 through those keys. ``statuses`` (instance path -> ``SUCCESS``/``FAILURE``/``RUNNING``/
-``INVALID``, see :mod:`.recorder`) colours each node by its status at one tick of a run.
+``INVALID``, see :mod:`.recorder`) colours each node by its status at one tick of a run;
+the graph formats then carry a legend of the status colours. ``title`` (e.g. ``robot 3,
+tick 80``) heads the diagram. In dot and the built-in SVG the blackboard view lists the keys
+in one table (key, written by, read by) instead of an edge per port.
 
 SVG comes from Graphviz ``dot`` when it is installed, else from a built-in layered layout;
 PNG needs Graphviz.
@@ -151,21 +154,51 @@ def _status_of(row: _Row, statuses: dict[str, str] | None) -> str | None:
     return statuses.get(path, "INVALID")
 
 
+def _short_path(path: str) -> str:
+    """The last two parts of an instance path: ``selection/plan``."""
+    return "/".join(path.split("/")[-2:])
+
+
+def key_table(doc: TreeDocument) -> list[tuple[str, list[str], list[str]]]:
+    """(key, nodes writing it, nodes reading it) for every blackboard key the trees use."""
+    directions = _directions()
+    keys: dict[str, tuple[list[str], list[str]]] = {}
+    for _tree, rows in _rows(doc):
+        for row in rows:
+            for d, _port, key in _port_lines(row, directions):
+                if d == "remap" or key.startswith("="):
+                    continue
+                writers, readers = keys.setdefault(key, ([], []))
+                name = _short_path(row.inst.path)
+                target = writers if d == "out" else readers
+                if name not in target:
+                    target.append(name)
+    return [(k, w, r) for k, (w, r) in keys.items()]
+
+
 # ----------------------------------------------------------------------------- text
 
 
 def render_ascii(
-    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+    doc: TreeDocument,
+    *,
+    blackboard: bool = False,
+    statuses: dict[str, str] | None = None,
+    title: str | None = None,
 ) -> str:
     """The tree as plain ASCII text (``|--``, ``` `-- ```)."""
-    return _text(doc, blackboard, statuses, ("|-- ", "`-- ", "|   ", "    "))
+    return _text(doc, blackboard, statuses, ("|-- ", "`-- ", "|   ", "    "), title)
 
 
 def render_unicode(
-    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+    doc: TreeDocument,
+    *,
+    blackboard: bool = False,
+    statuses: dict[str, str] | None = None,
+    title: str | None = None,
 ) -> str:
     """The tree as text with box-drawing characters."""
-    return _text(doc, blackboard, statuses, ("├── ", "└── ", "│   ", "    "))
+    return _text(doc, blackboard, statuses, ("├── ", "└── ", "│   ", "    "), title)
 
 
 def _text(
@@ -173,12 +206,13 @@ def _text(
     blackboard: bool,
     statuses: dict[str, str] | None,
     glyphs: tuple[str, str, str, str],
+    title: str | None = None,
 ) -> str:
     tee, elbow, bar, blank = glyphs
     directions = _directions() if blackboard else {}
-    out: list[str] = []
+    out: list[str] = [title, ""] if title else []
     for tree, rows in _rows(doc):
-        if out:
+        if out and out[-1] != "":
             out.append("")
         out.append(f"{tree}" + ("  (main)" if tree == doc.main else ""))
         for row in rows:
@@ -223,11 +257,16 @@ def _mermaid_text(text: str) -> str:
 
 
 def render_mermaid(
-    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+    doc: TreeDocument,
+    *,
+    blackboard: bool = False,
+    statuses: dict[str, str] | None = None,
+    title: str | None = None,
 ) -> str:
     """A Mermaid flowchart: paste it into Markdown inside a ```` ```mermaid ```` fence."""
     directions = _directions() if blackboard else {}
-    lines = ["flowchart TD"]
+    lines = ["---", f"title: {_mermaid_text(title)}", "---"] if title else []
+    lines.append("flowchart TD")
     edges: list[str] = []
     flow: list[str] = []
     keys: dict[str, str] = {}
@@ -264,6 +303,10 @@ def render_mermaid(
                     else:
                         flow.append(f"    {nid} -.-> {keys[key]}")
     lines += edges + flow
+    if statuses is not None:
+        lines.append('    subgraph legend["status"]')
+        lines += [f'        legend_{st.lower()}["{st}"]' for st in STATUSES]
+        lines.append("    end")
     for kind, fill in _KIND_FILL.items():
         lines.append(f"    classDef {kind} fill:{fill},stroke:#555")
     if statuses is not None:
@@ -274,6 +317,8 @@ def render_mermaid(
         classes["key"] = list(keys.values())
     for cls, members in classes.items():
         lines.append(f"    class {','.join(members)} {cls}")
+    if statuses is not None:
+        lines += [f"    class legend_{st.lower()} {st.lower()}" for st in STATUSES]
     return "\n".join(lines) + "\n"
 
 
@@ -293,11 +338,54 @@ def _dot_text(text: str) -> str:
     return text.replace("\\", "\\\\").replace('"', '\\"')
 
 
+def _html(text: str) -> str:
+    return escape(text, {'"': "&quot;"})
+
+
+def _dot_key_table(doc: TreeDocument) -> str:
+    """The blackboard as one HTML-label node: key, written by, read by."""
+    rows = [
+        '<TR><TD BGCOLOR="#e6e6e6"><B>key</B></TD><TD BGCOLOR="#fbe3cf"><B>written by</B></TD>'
+        '<TD BGCOLOR="#d7e6f8"><B>read by</B></TD></TR>'
+    ]
+    for key, writers, readers in key_table(doc):
+        rows.append(
+            f'<TR><TD ALIGN="LEFT">{_html(key)}</TD>'
+            f'<TD ALIGN="LEFT">{_html(", ".join(writers) or "-")}</TD>'
+            f'<TD ALIGN="LEFT">{_html(", ".join(readers) or "-")}</TD></TR>'
+        )
+    table = "".join(rows)
+    return (
+        '  blackboard [shape=plaintext, style="", fontsize=9, label=<<TABLE BORDER="0" '
+        f'CELLBORDER="1" CELLSPACING="0" CELLPADDING="3">{table}</TABLE>>];'
+    )
+
+
+def _dot_legend() -> list[str]:
+    out = [
+        "  subgraph cluster_legend {",
+        '    label="status"; fontsize=9; color="#999999";',
+    ]
+    names = []
+    for status in STATUSES:
+        out.append(
+            f'    legend_{status.lower()} [label="{status}", shape=box, style="filled,rounded", '
+            f'fillcolor="{_STATUS_FILL[status]}", fontsize=8];'
+        )
+        names.append(f"legend_{status.lower()}")
+    out.append(f"    {{rank=same; {'; '.join(names)};}}")
+    out.append("  }")
+    return out
+
+
 def render_dot(
-    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+    doc: TreeDocument,
+    *,
+    blackboard: bool = False,
+    statuses: dict[str, str] | None = None,
+    title: str | None = None,
 ) -> str:
     """Graphviz dot text (``dot -Tsvg`` draws it)."""
-    directions = _directions() if blackboard else {}
     out = [
         f'digraph "{_dot_text(doc.main)}" {{',
         "  rankdir=TB;",
@@ -305,14 +393,17 @@ def render_dot(
         '  node [fontname="Helvetica", fontsize=10, style="filled", penwidth=0.8];',
         '  edge [fontname="Helvetica", fontsize=8, arrowsize=0.6, color="#555555"];',
     ]
-    keys: dict[str, str] = {}
-    flow: list[str] = []
+    if title:
+        out.append(f'  label="{_dot_text(title)}"; labelloc=t; fontname="Helvetica"; fontsize=12;')
     n = 0
+    deepest = ("", -1)
     for tree, rows in _rows(doc):
         parents: list[str] = []
         for row in rows:
             nid = f"n{n}"
             n += 1
+            if row.depth > deepest[1]:
+                deepest = (nid, row.depth)
             del parents[row.depth :]
             label = f"{row.spec.name}\\n{_dot_text(type_label(row.spec))}"
             if row.depth == 0 and tree != doc.main:
@@ -330,29 +421,11 @@ def render_dot(
                 tag = f' [label="{row.level}"]' if row.level else ""
                 out.append(f"  {parents[-1]} -> {nid}{tag};")
             parents.append(nid)
-            if blackboard:
-                for d, _port, key in _port_lines(row, directions):
-                    if d == "remap" or key.startswith("="):
-                        continue
-                    if key not in keys:
-                        keys[key] = f"k{len(keys)}"
-                        out.append(
-                            f'  {keys[key]} [label="{_dot_text(key)}", shape=cylinder, '
-                            f'fontsize=8, fillcolor="{_KEY_FILL}", color="#999999"];'
-                        )
-                    if d == "in":
-                        flow.append(
-                            f'  {keys[key]} -> {nid} [style=dashed, color="#3b7dd8", '
-                            "constraint=false];"
-                        )
-                    else:
-                        flow.append(
-                            f'  {nid} -> {keys[key]} [style=dashed, color="#d8843b", '
-                            "constraint=false];"
-                        )
-    if keys:
-        out.append(f"  {{rank=sink; {'; '.join(keys.values())};}}")
-    out += flow
+    if blackboard and key_table(doc):
+        out.append(_dot_key_table(doc))
+        out.append(f"  {deepest[0]} -> blackboard [style=invis];")  # the table below the tree
+    if statuses is not None:
+        out += _dot_legend()
     out.append("}")
     return "\n".join(out) + "\n"
 
@@ -380,22 +453,28 @@ def render_svg(
     blackboard: bool = False,
     statuses: dict[str, str] | None = None,
     engine: str = "auto",
+    title: str | None = None,
 ) -> str:
     """SVG by Graphviz (``engine="graphviz"``) or the built-in layout (``"builtin"``);
     ``"auto"`` takes Graphviz when it is installed."""
     if engine not in ("auto", "graphviz", "builtin"):
         raise SassError(f"unknown SVG engine '{engine}'", fix="use auto, graphviz or builtin")
     if engine == "graphviz" or (engine == "auto" and has_graphviz()):
-        dot = render_dot(doc, blackboard=blackboard, statuses=statuses)
+        dot = render_dot(doc, blackboard=blackboard, statuses=statuses, title=title)
         return _graphviz(dot, "svg").decode()
-    return render_svg_builtin(doc, blackboard=blackboard, statuses=statuses)
+    return render_svg_builtin(doc, blackboard=blackboard, statuses=statuses, title=title)
 
 
 def render_png(
-    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+    doc: TreeDocument,
+    *,
+    blackboard: bool = False,
+    statuses: dict[str, str] | None = None,
+    title: str | None = None,
 ) -> bytes:
     """PNG by Graphviz."""
-    return _graphviz(render_dot(doc, blackboard=blackboard, statuses=statuses), "png")
+    dot = render_dot(doc, blackboard=blackboard, statuses=statuses, title=title)
+    return _graphviz(dot, "png")
 
 
 _CHAR_W = 6.6
@@ -407,7 +486,11 @@ _GAP_Y = 36.0
 
 
 def render_svg_builtin(
-    doc: TreeDocument, *, blackboard: bool = False, statuses: dict[str, str] | None = None
+    doc: TreeDocument,
+    *,
+    blackboard: bool = False,
+    statuses: dict[str, str] | None = None,
+    title: str | None = None,
 ) -> str:
     """SVG from a layered tree layout in pure Python (no Graphviz): linear in the nodes."""
     directions = _directions() if blackboard else {}
@@ -440,13 +523,32 @@ def render_svg_builtin(
         _place(root, offset_x, 0.0, _level_heights(root))
         offset_x += root["band"] + 3 * _GAP_X
         boxes += nodes
+    top = 0.0
+    head: list[str] = []
+    if title:
+        head.append(
+            f'<text x="0" y="{_LINE_H:.1f}" font-size="14" font-weight="bold">'
+            f"{escape(title)}</text>"
+        )
+        top += 2 * _LINE_H
+    if statuses is not None:
+        head += _svg_legend(top)
+        top += 2 * _LINE_H
+    for b in boxes:
+        b["y"] += top
     width = max((b["x"] + b["w"] / 2 for b in boxes), default=0.0) + _GAP_X
     height = max((b["y"] + b["h"] for b in boxes), default=0.0) + _GAP_X
+    tail: list[str] = []
+    if blackboard:
+        tail, table_w, table_h = _svg_key_table(doc, height + _GAP_Y)
+        width = max(width, table_w)
+        height += _GAP_Y + table_h
     out = [
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" height="{height:.0f}" '
         f'viewBox="-{_GAP_X} -{_GAP_X} {width + _GAP_X:.0f} {height + _GAP_X:.0f}" '
         'font-family="Helvetica, Arial, sans-serif" font-size="11">',
-        f"<title>{escape(doc.main)}</title>",
+        f"<title>{escape(title or doc.main)}</title>",
+        *head,
     ]
     for b in boxes:
         for k in b["kids"]:
@@ -477,8 +579,45 @@ def render_svg_builtin(
                 f"{escape(text)}</text>"
             )
         out.append("</g>")
+    out += tail
     out.append("</svg>")
     return "\n".join(out) + "\n"
+
+
+def _svg_legend(y: float) -> list[str]:
+    """Status swatches (circles, so that every rect is a node)."""
+    out = [f'<g class="legend"><text x="0" y="{y + _LINE_H:.1f}" font-weight="bold">status</text>']
+    x = 50.0
+    for status in STATUSES:
+        out.append(
+            f'<circle cx="{x:.1f}" cy="{y + _LINE_H * 0.65:.1f}" r="6" '
+            f'fill="{_STATUS_FILL[status]}" stroke="#555" stroke-width="0.8"/>'
+            f'<text x="{x + 10:.1f}" y="{y + _LINE_H:.1f}">{status}</text>'
+        )
+        x += 10 + len(status) * _CHAR_W + 24
+    out.append("</g>")
+    return out
+
+
+def _svg_key_table(doc: TreeDocument, y: float) -> tuple[list[str], float, float]:
+    """The blackboard's keys as a text table: key, written by, read by."""
+    rows = [("key", "written by", "read by")]
+    rows += [(k, ", ".join(w) or "-", ", ".join(r) or "-") for k, w, r in key_table(doc)]
+    widths = [max(len(r[i]) for r in rows) * _CHAR_W * 0.9 + 16 for i in range(3)]
+    xs = [0.0, widths[0], widths[0] + widths[1]]
+    out = ['<g class="blackboard" font-size="10">']
+    for j, row in enumerate(rows):
+        ty = y + (j + 0.8) * _LINE_H
+        weight = ' font-weight="bold"' if j == 0 else ""
+        for i, text in enumerate(row):
+            out.append(f'<text x="{xs[i]:.1f}" y="{ty:.1f}"{weight}>{escape(text)}</text>')
+        if j == 0:
+            out.append(
+                f'<line x1="0" y1="{ty + 4:.1f}" x2="{sum(widths):.1f}" y2="{ty + 4:.1f}" '
+                'stroke="#555" stroke-width="0.8"/>'
+            )
+    out.append("</g>")
+    return out, sum(widths), len(rows) * _LINE_H
 
 
 def _measure(box: dict[str, Any]) -> None:
@@ -532,9 +671,10 @@ def render(
     blackboard: bool = False,
     statuses: dict[str, str] | None = None,
     engine: str = "auto",
+    title: str | None = None,
 ) -> str | bytes:
     """Any of :data:`FORMATS`; ``png`` is bytes, the others text."""
-    kw: dict[str, Any] = {"blackboard": blackboard, "statuses": statuses}
+    kw: dict[str, Any] = {"blackboard": blackboard, "statuses": statuses, "title": title}
     if fmt == "ascii":
         return render_ascii(doc, **kw)
     if fmt == "unicode":
