@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from .. import bundled
 from ..errors import SassError
 from .common import _planner_overrides, format_summary
 
@@ -92,7 +93,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     tree = _tree_option(args.tree)
     out = outputs.output_dir(args.out) if args.out else None
     scenario = load_scenario(
-        args.scenario, law=args.law, seed=seed, planners=_planner_overrides(args.planner)
+        bundled.scenario_path(args.scenario),
+        law=args.law,
+        seed=seed,
+        planners=_planner_overrides(args.planner),
     )
     sim = Simulation(scenario, tree=tree, record_tree=out is not None)
     timeline = None
@@ -150,7 +154,10 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     )
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run one scenario")
-    run.add_argument("scenario", help="scenario YAML file")
+    run.add_argument(
+        "scenario",
+        help="scenario YAML file, or a shipped one by name (static, r10-t2, faults/lossy-20)",
+    )
     from ..negotiation import LAWS
 
     run.add_argument("--law", help=f"priority law: {', '.join(LAWS)}")

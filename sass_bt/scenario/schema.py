@@ -744,7 +744,8 @@ def _failures(r: _Reader, spec: Any, n: int) -> tuple[Failure, ...]:
 
 
 def resolve_path(p: str, base: str | None) -> Path:
-    """Resolve a path in a scenario: relative to the file, then the project root."""
+    """Resolve a path in a scenario: relative to the file, then the project root, then the
+    shipped trees and scenarios."""
     cand = Path(p)
     if cand.is_absolute():
         return cand
@@ -752,4 +753,9 @@ def resolve_path(p: str, base: str | None) -> Path:
         near = Path(base).parent / cand
         if near.exists():
             return near
-    return PROJECT_ROOT / cand
+    local = PROJECT_ROOT / cand
+    if local.exists():
+        return local
+    from ..bundled import bundled  # an installed wheel's copy of trees/ and scenarios/
+
+    return bundled(cand) or local
