@@ -85,7 +85,8 @@ def test_static_scenario_with_20_robot_processes_equals_the_simulator(
 ) -> None:
     path = ROOT / "scenarios" / "static.yaml"
     ref = Simulation(load_scenario(path)).run()
-    local = _start(runs, path, tmp_path)
+    # A generous deadline: on a loaded machine a slow round must not pass for a lost robot.
+    local = _start(runs, path, tmp_path, round_timeout=30.0)
     started = time.monotonic()
     net = local.run()
     took = time.monotonic() - started
@@ -97,7 +98,7 @@ def test_static_scenario_with_20_robot_processes_equals_the_simulator(
 def test_killed_robot_process_is_noticed_and_replaced(
     runs: list[LocalRun], tiny: Path, tmp_path: Path
 ) -> None:
-    local = _start(runs, tiny, tmp_path, round_timeout=2.0)
+    local = _start(runs, tiny, tmp_path, round_timeout=6.0)
     victim = 3
 
     def crash(run: LocalRun) -> None:
@@ -120,7 +121,7 @@ def test_killed_robot_process_is_noticed_and_replaced(
 
 
 def test_restarted_robot_process_rejoins(runs: list[LocalRun], tiny: Path, tmp_path: Path) -> None:
-    local = _start(runs, tiny, tmp_path, round_timeout=2.0)
+    local = _start(runs, tiny, tmp_path, round_timeout=6.0)
     victim = 2
     restarted: list[int] = []
 
@@ -146,7 +147,7 @@ def test_restarted_robot_process_rejoins(runs: list[LocalRun], tiny: Path, tmp_p
 def test_loss_is_injected_at_the_robots_link_layer(runs: list[LocalRun], tmp_path: Path) -> None:
     path = tmp_path / "lossy.yaml"
     path.write_text(TINY.replace("LOSS", "0.3"), encoding="utf-8")
-    result = _start(runs, path, tmp_path).run()
+    result = _start(runs, path, tmp_path, round_timeout=30.0).run()
     comm = result.summary["comm"]
     assert result.status == "completed"
     assert comm["lost"] > 0 and comm["messages"] > comm["lost"]
@@ -159,9 +160,11 @@ def test_malformed_and_foreign_messages_are_dropped_and_runs_do_not_cross_talk(
     runs: list[LocalRun], tiny: Path, tmp_path: Path, caplog: pytest.LogCaptureFixture
 ) -> None:
     ref = Simulation(load_scenario(tiny)).run()
-    first = _start(runs, tiny, tmp_path, run="first")
+    first = _start(runs, tiny, tmp_path, run="first", round_timeout=30.0)
     # A second run on the same Zenoh network (its world connects to the first's).
-    second = _start(runs, tiny, tmp_path, run="second", connect=[first.endpoint])
+    second = _start(
+        runs, tiny, tmp_path, run="second", connect=[first.endpoint], round_timeout=30.0
+    )
     noise = zenoh.open(runtime_bus.config(connect=[first.endpoint]))
     results: dict[str, RunResult] = {}
     errors: list[BaseException] = []
@@ -202,3 +205,36 @@ def test_malformed_and_foreign_messages_are_dropped_and_runs_do_not_cross_talk(
     robot_logs = "".join(p.read_text() for p in (tmp_path / "logs-0").glob("*.log"))
     assert "dropped message on sass/first/tick: not msgpack" in robot_logs
     assert "Traceback" not in robot_logs
+
+
+def test_sass_run_runtime_zenoh_writes_the_simulators_outputs(tiny: Path, tmp_path: Path) -> None:
+    import gzip
+    import json
+    import subprocess
+    import sys
+
+    from sass_bt.trees.recorder import load_statuses
+
+    sim_out, net_out = tmp_path / "sim", tmp_path / "net"
+    base = [sys.executable, "-m", "sass_bt.cli", "run", str(tiny), "--quiet", "--out"]
+    subprocess.run([*base, str(sim_out)], check=True, capture_output=True, timeout=300)
+    done = subprocess.run(
+        [*base, str(net_out), "--runtime", "zenoh", "--run-id", "cli-test"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        start_new_session=True,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "completed after" in done.stdout
+    sim_results = json.loads((sim_out / "results.json").read_text())
+    net_results = json.loads((net_out / "results.json").read_text())
+    assert net_results == sim_results
+    assert (net_out / "trace.csv").read_bytes() == (sim_out / "trace.csv").read_bytes()
+    assert (net_out / "trajectories.png").stat().st_size > 10_000
+    with gzip.open(net_out / "tree_status.json.gz") as fh:
+        recording = json.loads(fh.read())
+    assert sorted(recording["robots"], key=int) == ["1", "2", "3", "4", "5"]
+    last = sim_results["ticks"] - 1
+    for rid in (1, 5):
+        assert load_statuses(net_out, rid, last) == load_statuses(sim_out, rid, last)

@@ -514,6 +514,7 @@ class RobotNode:
         gave_up = False
         stale = rounds = messages = lost = retried = 0
         last_lost: set[int] = set()
+        waits: list[float] = []
         key = keys.post(self.run_id, self.id, topic)
         for sub in range(1, comm.max_rounds + 1):
             if not will_publish:
@@ -521,6 +522,7 @@ class RobotNode:
             active = not gave_up and len(known) < need
             will_publish = active or heard_active
             data = [[j, known[j]] for j in sorted(known)]
+            sent = time.perf_counter()
             self.bus.publish(
                 key,
                 "dcm",
@@ -534,6 +536,8 @@ class RobotNode:
                 data=data,
             )
             heard = self._collect((tick, rnd, topic, sub), announced)
+            if announced:
+                waits.append(time.perf_counter() - sent)
             for j in sorted(announced - heard.keys()):
                 log.warning(
                     "robot %d: neighbour %d silent in %s round %d: left the exchange",
@@ -575,6 +579,7 @@ class RobotNode:
             "lost": lost,
             "retried": retried,
             "complete": len(known) >= need,
+            "waits": waits,
         }
         return known, stats
 

@@ -57,6 +57,7 @@ class WorldNode:
         self.lost: list[tuple[int, int, str]] = []  # (tick, robot id, why)
         self.rejoined: list[tuple[int, int]] = []  # (tick, robot id)
         self.latencies: list[float] = []  # seconds per deliberation round (publish -> all in)
+        self.dcm_waits: list[float] = []  # seconds per robot and DCM round (post -> all heard)
         self.bus = Bus(run, listen=listen, connect=connect)
         for key in ("command", "state", "heartbeat"):
             self.bus.subscribe(f"{keys.root(run)}/robot/*/{key}", accept=self._signed)
@@ -295,6 +296,9 @@ class WorldNode:
             st.lost += sum(int(g["lost"]) for g in got if g)
             st.retried += sum(int(g["retried"]) for g in got if g)
             st.incomplete += sum(1 for g in got if not (g and g["complete"]))
+            for g in got:
+                if g and isinstance(g.get("waits"), list):
+                    self.dcm_waits += [float(x) for x in g["waits"]]
             for row, k in enumerate(idx.tolist()):
                 if got[row] and not relays[row] and w.alive[k]:
                     delivered.add(k)
