@@ -49,6 +49,46 @@ def _allow_imports(args: argparse.Namespace) -> None:
     registry.allow_imports(modules)
 
 
+def planner_params(values: Sequence[str] | None) -> dict[str, dict[str, Any]]:
+    """``--param formation.length_scale=1000`` as ``{"formation": {"length_scale": 1000}}``.
+
+    Values are read as YAML scalars (numbers, booleans, text); the scenario checks them
+    like its own ``planner_params``.
+    """
+    import yaml
+
+    out: dict[str, dict[str, Any]] = {}
+    for item in values or ():
+        head, sep, text = item.partition("=")
+        kind, dot, name = head.strip().partition(".")
+        if not sep or not dot or not kind or not name:
+            raise SassError(
+                f"--param '{item}' is not KIND.NAME=VALUE",
+                fix="write e.g. --param formation.length_scale=1000",
+            )
+        try:
+            value = yaml.safe_load(text) if text.strip() else ""
+        except yaml.YAMLError:
+            value = text
+        out.setdefault(kind, {})[name] = value
+    return out
+
+
+def load_run_scenario(args: argparse.Namespace) -> Any:
+    """The scenario of ``sass run``/``compare`` with the command line's overrides."""
+    from ..api import with_planner_params
+    from ..scenario.schema import load_scenario
+
+    scenario = load_scenario(
+        bundled.scenario_path(args.scenario),
+        law=args.law,
+        seed=args.seed,
+        planners=_planner_overrides(args.planner),
+    )
+    params = planner_params(getattr(args, "param", None))
+    return with_planner_params(scenario, params, source="--param") if params else scenario
+
+
 RUN_OUTPUTS = (
     "results.json",
     "trace.csv",
@@ -76,7 +116,7 @@ def _tree_option(value: str | None) -> str | None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from ..scenario.schema import check_seed, load_scenario
+    from ..scenario.schema import check_seed
 
     if args.seed is not None:
         args.seed = check_seed(args.seed)  # blamed on --seed, whichever runtime runs it
@@ -89,22 +129,16 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     if args.replay and (not args.out or args.no_trace):
         raise SassError("--replay writes replay.html from the run's outputs", fix="add --out DIR")
-    seed = args.seed
     tree = _tree_option(args.tree)
     out = outputs.output_dir(args.out) if args.out else None
-    scenario = load_scenario(
-        bundled.scenario_path(args.scenario),
-        law=args.law,
-        seed=seed,
-        planners=_planner_overrides(args.planner),
-    )
+    scenario = load_run_scenario(args)
     sim = Simulation(scenario, tree=tree, record_tree=out is not None)
     timeline = None
     if out is not None:
         from ..replay.timeline import TimelineRecorder
 
         timeline = TimelineRecorder(sim)
-    result = sim.run(progress=not args.quiet)
+    result = sim.run(progress=not args.quiet and sys.stderr.isatty())  # silent in pipes
     print(format_summary(result.summary, dt=scenario.dt))
     if out is None:
         return 0 if result.status == "completed" else 3
@@ -152,6 +186,9 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         prog="sass",
         description="Self-Adaptive Swarm System on py_trees: run scenarios, planners and trees.",
     )
+    from .. import __version__
+
+    p.add_argument("--version", action="version", version=f"sass {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run one scenario")
     run.add_argument(
@@ -167,6 +204,12 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         action="append",
         metavar="KIND=NAME",
         help="swap a planner, e.g. formation=cata-u (repeatable)",
+    )
+    run.add_argument(
+        "--param",
+        action="append",
+        metavar="KIND.NAME=VALUE",
+        help="a planner parameter, e.g. formation.length_scale=1000 (repeatable)",
     )
     run.add_argument(
         "--tree",

@@ -97,6 +97,8 @@ def _emit(text: str | bytes, output: str | None) -> None:
             outputs.write_bytes(out, text)
         else:
             outputs.write_text(out, text)
+        size = len(text if isinstance(text, bytes) else text.encode("utf-8"))
+        print(f"wrote {out} ({size} bytes)")
         return
     if isinstance(text, bytes):
         if sys.stdout.isatty():

@@ -376,6 +376,8 @@ class Simulation:
                     break
         finally:
             if bar is not None:
+                bar.total = bar.n  # the bar ends where the mission did, not at tick_limit
+                bar.refresh()
                 bar.close()
             self.close()
         summary = summarise(self, status)

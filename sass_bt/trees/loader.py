@@ -814,8 +814,12 @@ def _check_keys(doc: TreeDocument, chk: _Checker) -> None:
         for node in inst.iterate():
             cls = types.get(node.spec.type)
             ns = node.namespace.rstrip("/")
-            # a built-in's scripts may assign any key they name (``x := 1``)
-            written.update(f"{ns}/{k}" for k in script_keys(node.spec.params))
+            # a built-in's scripts may assign any key they name (``x := 1``), through the
+            # remaps of their subtree like ports
+            for k in script_keys(node.spec.params):
+                bound = node.scope.get(k, f"{ns}/{k}")
+                if isinstance(bound, str):
+                    written.add(bound)
             if node.spec.type == "SubTree" or cls is None or not is_ports_class(cls):
                 continue
             for port in cls.OUTPUT_PORTS:  # type: ignore[attr-defined]
