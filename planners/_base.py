@@ -23,6 +23,8 @@ def _coerce(owner: str, parameter: Parameter, value: Any) -> Any:
     accepted as a number, although Python would let it pass as an ``int``.
     """
     kind = parameter.type
+    if value is None and parameter.default is None:
+        return None  # "derive it from the request", where the parameter says so
     is_number = isinstance(value, int | float) and not isinstance(value, bool)
     if kind is float and is_number:
         return float(value)

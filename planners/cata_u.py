@@ -86,7 +86,13 @@ class CataUFormation(PlannerBase):
     KIND: ClassVar[str] = "formation"
     PARAMETERS: ClassVar[tuple[Parameter, ...]] = (
         Parameter("V", float, 1.0, "reward scale V of b = V * exp(-d / L), > 0"),
-        Parameter("L", float, 200.0, "reward length scale L in pixels, > 0"),
+        Parameter(
+            "L",
+            float,
+            None,
+            "reward length scale L in pixels, > 0; None = 100 × the step length (the "
+            "authors' code: 1000 px at step 10)",
+        ),
         Parameter("w", float, 0.5, "utility penalty w in [0, 1] when a collision is predicted"),
         Parameter("horizon", int, 50, "collision look-ahead in ticks, >= 0"),
     )
@@ -95,7 +101,7 @@ class CataUFormation(PlannerBase):
         p = self._params
         if not (math.isfinite(p["V"]) and p["V"] > 0):
             raise self._invalid("V", "expected a finite value > 0")
-        if not (math.isfinite(p["L"]) and p["L"] > 0):
+        if p["L"] is not None and not (math.isfinite(p["L"]) and p["L"] > 0):
             raise self._invalid("L", "expected a finite value > 0")
         if not 0.0 <= p["w"] <= 1.0:
             raise self._invalid("w", "expected a value in [0, 1]")
@@ -113,8 +119,11 @@ class CataUFormation(PlannerBase):
         positions, vertices = arrays
         n = len(positions)
         radii = np.array([robot.radius for robot in request.robots], dtype=float)
+        scale = self._params["L"]
+        if scale is None:
+            scale = 100.0 * request.speed if request.speed > 0 else 1000.0
         log_reward = math.log(self._params["V"]) - distance_matrix(positions, vertices) / float(
-            self._params["L"]
+            scale
         )
         w = self._params["w"]
         penalty = -np.inf if w == 1.0 else math.log1p(-w)

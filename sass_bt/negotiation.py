@@ -35,8 +35,13 @@ def law_keys(
     task_rank: Mapping[int, int],
     battery_resolution: float,
     stall_patience: int = 0,
+    joint: bool = False,
 ) -> list[SortKey]:
     """The needs-order keys of ``law``: basic need (energy), teaming need (task priority).
+
+    ``joint`` folds the law into one key, as the authors' code sorts: (task rank, battery,
+    id) for the T+ laws, (battery, id) for the others. Robots holding the same data then
+    agree at the first sort; without it (``stepwise``) each conflict adds the next key.
 
     With ``stall_patience`` > 0 the basic need also covers time: a robot held still short of
     its goal for that many ticks goes ahead of every robot that was not (longest first),
@@ -45,7 +50,7 @@ def law_keys(
     Equal arguments give the same key functions (each robot asks every tick), which lets
     ``sort_queue`` remember the keys it computed for a datum.
     """
-    made = (law, tuple(task_rank.items()), battery_resolution, stall_patience)
+    made = (law, tuple(task_rank.items()), battery_resolution, stall_patience, joint)
     keys = _LAWS_MADE.get(made)
     if keys is None:
         if len(_LAWS_MADE) >= 64:
@@ -55,6 +60,7 @@ def law_keys(
             task_rank=dict(task_rank),
             battery_resolution=battery_resolution,
             stall_patience=stall_patience,
+            joint=joint,
         )
     return list(keys)
 
@@ -65,6 +71,7 @@ def _law_keys(
     task_rank: Mapping[int, int],
     battery_resolution: float,
     stall_patience: int,
+    joint: bool,
 ) -> list[SortKey]:
     gauge = _battery(battery_resolution)
     last = len(task_rank) + 1
@@ -89,6 +96,13 @@ def _law_keys(
         "ID": [ident],
     }
     keys = table[law]
+    if joint and len(keys) > 1:
+        parts = tuple(keys)
+
+        def one_key(r: RobotInfo) -> tuple[float, ...]:
+            return tuple(k(r) for k in parts)
+
+        keys = [one_key]
     if stall_patience > 0:
         first = keys[0]
 
@@ -229,3 +243,72 @@ def task_ranks(priorities: Mapping[int, int]) -> dict[int, int]:
     """Rank of each task id (1 = most urgent) from its priority number, ties by id."""
     order = sorted(priorities, key=lambda tid: (priorities[tid], tid))
     return {tid: k + 1 for k, tid in enumerate(order)}
+
+
+# --------------------------------------------------------------------------- routing sets
+
+
+def step_rectangles(
+    positions: NDArray[np.float64], steps: NDArray[np.float64], radii: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Each robot's next step as the authors project it: the rectangle its disc sweeps.
+
+    Returns centres, unit axes (along the step) and half extents (along, across). A robot
+    that does not step gets the square around its disc.
+    """
+    pos = np.asarray(positions, dtype=float).reshape(-1, 2)
+    step = np.asarray(steps, dtype=float).reshape(-1, 2)
+    rad = np.asarray(radii, dtype=float).reshape(-1)
+    length = np.hypot(step[:, 0], step[:, 1])
+    safe = np.where(length > 0, length, 1.0)
+    axis = np.where((length > 0)[:, None], step / safe[:, None], np.array([1.0, 0.0]))
+    centre = pos + step / 2.0
+    half = np.column_stack((rad + length / 2.0, rad))
+    return centre, axis, half
+
+
+def rectangle_pairs(
+    positions: NDArray[np.float64], steps: NDArray[np.float64], radii: NDArray[np.float64]
+) -> NDArray[np.intp]:
+    """Index pairs ``i < j`` whose step rectangles intersect (separating axis test)."""
+    centre, axis, half = step_rectangles(positions, steps, radii)
+    n = len(centre)
+    if n < 2:
+        return np.empty((0, 2), dtype=np.intp)
+    i, j = np.triu_indices(n, k=1)
+    reach = np.hypot(half[:, 0], half[:, 1])
+    d = centre[j] - centre[i]
+    near = np.hypot(d[:, 0], d[:, 1]) <= reach[i] + reach[j]
+    i, j, d = i[near], j[near], d[near]
+    normal = np.column_stack((-axis[:, 1], axis[:, 0]))
+    apart = np.zeros(len(i), dtype=bool)
+    for test in (axis[i], normal[i], axis[j], normal[j]):
+        extent_i = half[i, 0] * np.abs(np.einsum("ij,ij->i", axis[i], test)) + half[i, 1] * np.abs(
+            np.einsum("ij,ij->i", normal[i], test)
+        )
+        extent_j = half[j, 0] * np.abs(np.einsum("ij,ij->i", axis[j], test)) + half[j, 1] * np.abs(
+            np.einsum("ij,ij->i", normal[j], test)
+        )
+        apart |= np.abs(np.einsum("ij,ij->i", d, test)) >= extent_i + extent_j
+    return np.column_stack((i[~apart], j[~apart])).astype(np.intp)
+
+
+def rectangle_conflict_sets(
+    positions: NDArray[np.float64],
+    steps: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    moving: NDArray[np.bool_],
+) -> list[NDArray[np.intp]]:
+    """The authors' conflict sets: Union-Find over intersecting step rectangles.
+
+    Robots that do not route (``moving`` False: seated, standing) take part as the squares
+    around their discs, so two routing robots that both touch one seated robot share a set,
+    as in the authors' loop, where seated robots keep broadcasting. Only sets holding a
+    routing robot are returned, each sorted by index.
+    """
+    pairs = rectangle_pairs(positions, steps, radii)
+    from .geometry import conflict_sets
+
+    sets = conflict_sets(len(positions), pairs)
+    flags = np.asarray(moving, dtype=bool)
+    return [s for s in sets if flags[s].any()]

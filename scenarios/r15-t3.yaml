@@ -1,10 +1,13 @@
 # Scale series: 15 robots, 3 tasks.
-# Canvas 1500 x 900 px, y grows downwards; one tick is a 0.1 s cycle; step 10 px.
+# Canvas 1500 x 900 px, y grows downwards; one tick is one routing round (one step of
+# 10 px), about 0.4 s of the authors' emulation: 5/30/60 s are ticks 12/75/150.
 name: r15-t3
 description: "Scale series: 15 robots, 3 tasks."
 seed: 1
 tick_limit: 4000
 law: T+Low_E
+planners: {routing: paper-stop-go}
+world: {dt: 0.4, formation_gap: 0}  # widen a circle only where seated discs would touch
 robots:
   radius: 10
   step: 10
@@ -12,8 +15,12 @@ robots:
   battery: {distribution: normal, mean: 90, std: 10}
   positions: [[36, 88], [88, 272], [39, 298], [85, 719], [89, 127], [34, 170], [35, 684], [80, 462],
               [38, 395], [88, 370], [39, 502], [39, 620], [104, 649], [84, 201], [83, 563]]
-energy: {move: 0.1, idle: 0.04, comm_round: 0.01}
+# The authors' system (docs/model.md): held still costs idle, seated costs performing;
+# batteries compared exactly; a law is one sort key; every robot takes part in every
+# routing round, one mover per conflict set (planners: routing paper-stop-go).
+energy: {move: 0.1, idle: 0.04, comm_round: 0.01, performing: 0.0}
+negotiation: {battery_resolution: 0, sort: joint, routing_round: broadcast}
 tasks:
-  - {id: 1, center: [325, 475], radius: 200, duration: 400, release: {tick: 50}}
-  - {id: 2, center: [1200, 700], radius: 100, duration: 100, release: {tick: 50}}
-  - {id: 3, center: [1075, 175], radius: 70, duration: 100, release: {tick: 50}}
+  - {id: 1, center: [325, 475], radius: 200, duration: 100, release: {tick: 12}}
+  - {id: 2, center: [1200, 700], radius: 100, duration: 25, release: {tick: 12}}
+  - {id: 3, center: [1075, 175], radius: 70, duration: 25, release: {tick: 12}}

@@ -1,16 +1,23 @@
 # Scale series: 5 robots, 1 task (the single task at (1200, 475), r 200).
-# Canvas 1500 x 900 px, y grows downwards; one tick is a 0.1 s cycle; step 10 px.
+# Canvas 1500 x 900 px, y grows downwards; one tick is one routing round (one step of
+# 10 px), about 0.4 s of the authors' emulation: 5/30/60 s are ticks 12/75/150.
 name: r5-t1
 description: "Scale series: 5 robots, 1 task (the single task at (1200, 475), r 200)."
 seed: 1
 tick_limit: 4000
 law: T+Low_E
+planners: {routing: paper-stop-go}
+world: {dt: 0.4, formation_gap: 0}  # widen a circle only where seated discs would touch
 robots:
   radius: 10
   step: 10
   comm_range: 1500
   battery: {distribution: normal, mean: 90, std: 10}
   positions: [[37, 38], [39, 424], [39, 853], [39, 230], [39, 636]]
-energy: {move: 0.1, idle: 0.04, comm_round: 0.01}
+# The authors' system (docs/model.md): held still costs idle, seated costs performing;
+# batteries compared exactly; a law is one sort key; every robot takes part in every
+# routing round, one mover per conflict set (planners: routing paper-stop-go).
+energy: {move: 0.1, idle: 0.04, comm_round: 0.01, performing: 0.0}
+negotiation: {battery_resolution: 0, sort: joint, routing_round: broadcast}
 tasks:
-  - {id: 1, center: [1200, 475], radius: 200, duration: 400, release: {tick: 50}}
+  - {id: 1, center: [1200, 475], radius: 200, duration: 100, release: {tick: 12}}

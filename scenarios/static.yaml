@@ -1,13 +1,14 @@
-# The paper's static case: 20 robots, 3 tasks, all released at 5 s (tick 50).
-# Canvas 1500 x 900 px, y grows downwards; one tick is a 0.1 s cycle; step 10 px.
+# The paper's static case: 20 robots, 3 tasks, all released at 5 s (tick 12).
+# Canvas 1500 x 900 px, y grows downwards; one tick is one routing round (one step of
+# 10 px), about 0.4 s of the authors' emulation: 5/30/60 s are ticks 12/75/150.
 name: static
 description: Yang & Parasuraman, static task assignment, 20 robots + 3 tasks.
 seed: 1
 tick_limit: 3000
 law: T+Low_E
 tree: trees/sass.yaml
-planners: {selection: linear-partition, formation: distance-matrix, routing: priority-stop-go}
-world: {width: 1500, height: 900, dt: 0.1}
+planners: {selection: linear-partition, formation: distance-matrix, routing: paper-stop-go}
+world: {width: 1500, height: 900, dt: 0.4, formation_gap: 0}
 robots:
   radius: 10
   step: 10
@@ -16,9 +17,13 @@ robots:
   positions: [[55, 447], [127, 465], [139, 710], [57, 311], [125, 325], [124, 103], [132, 626],
               [56, 677], [58, 527], [118, 382], [59, 380], [57, 758], [131, 245], [58, 235],
               [121, 163], [63, 98], [127, 546], [54, 606], [131, 778], [66, 165]]
-energy: {move: 0.1, idle: 0.04, comm_round: 0.01}
+# The authors' system (docs/model.md): held still costs idle, seated costs performing;
+# batteries compared exactly; a law is one sort key; every robot takes part in every
+# routing round, one mover per conflict set (planners: routing paper-stop-go).
+energy: {move: 0.1, idle: 0.04, comm_round: 0.01, performing: 0.0}
+negotiation: {battery_resolution: 0, sort: joint, routing_round: broadcast}
 comm: {loss: 0.0, max_rounds: 50}
 tasks:
-  - {id: 1, center: [325, 475], radius: 200, duration: 400, release: {tick: 50}}
-  - {id: 2, center: [1200, 700], radius: 100, duration: 100, release: {tick: 50}}
-  - {id: 3, center: [1075, 175], radius: 70, duration: 100, release: {tick: 50}}
+  - {id: 1, center: [325, 475], radius: 200, duration: 100, release: {tick: 12}}
+  - {id: 2, center: [1200, 700], radius: 100, duration: 25, release: {tick: 12}}
+  - {id: 3, center: [1075, 175], radius: 70, duration: 25, release: {tick: 12}}

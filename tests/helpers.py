@@ -26,7 +26,8 @@ def assert_books_balance(result: RunResult) -> None:
     per = s["energy"]["per_robot"]
     initial = np.array(s["battery"]["initial"])
     final = np.array(s["battery"]["final"])
-    spent = np.array(per["moving"]) + np.array(per["idle"]) + np.array(per["communication"])
+    books = ("moving", "idle", "held", "performing", "communication")
+    spent = np.sum([np.array(per[b]) for b in books], axis=0)
     charged = np.array(per["charged"])
     np.testing.assert_allclose(initial - final + charged, spent, rtol=0, atol=1e-9)
 

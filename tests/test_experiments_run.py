@@ -225,18 +225,20 @@ def _fake_results(tmp_path: Path, values: dict[str, list[float]], shares: list[f
 def test_report_verdicts_follow_the_numbers(tmp_path: Path) -> None:
     low = [10.0, 12, 11, 9, 13, 10, 12, 11, 10, 12]
     high = [v + 5 + k % 3 for k, v in enumerate(low)]
+    best = [v - 2 - k % 2 for k, v in enumerate(low)]
     res = Results(
         _fake_results(
             tmp_path,
-            {"Low_E": low, "High_E": high, "T+Low_E": low, "T+High_E": high},
+            {"Low_E": low, "High_E": high, "T+Low_E": best, "T+High_E": high},
             [0.3, 0.35, 0.33, 0.31, 0.36, 0.32, 0.34, 0.3, 0.33, 0.35],
         )
     )
     text = render(res)
     table = text.split("## The claims")[1].split("###")[0]
     rows = [line for line in table.splitlines() if line.startswith("| ")][1:]
-    assert rows[0].endswith(f"**{SUPPORTED}** |")  # low-energy laws: fewer conflicts
-    assert "communication share 32.9 %" in rows[3] and rows[3].endswith(f"**{SUPPORTED}** |")
+    # Low-energy laws (and T+Low_E against the rest): fewer conflicts.
+    assert rows[0].endswith(f"**faithful: {SUPPORTED}** |")
+    assert "faithful 32.9 %" in rows[3] and rows[3].endswith(f"**faithful: {SUPPORTED}** |")
     assert rows[1].endswith("**not measured** |")  # no CATA_U cell in this fake
     assert "lower in 10/10 seeds" in text
 
@@ -253,7 +255,7 @@ def test_report_says_not_supported_when_the_laws_swap(tmp_path: Path) -> None:
     )
     text = render(res)
     assert "**contradicted**" in text
-    assert "communication share 3.0 %" in text
+    assert "faithful 3.0 %" in text
     assert "identical" in text  # T+Low_E and T+High_E gave the same numbers in every seed
 
 

@@ -467,10 +467,12 @@ def test_cata_u_static_robot_is_an_obstacle_not_a_mover(offset: float) -> None:
     # "move with" robot 1 and hide the collision.
     vertices = [(300.0, 0.0), (0.0, 310.0), (100.0 + offset, 0.0)]
     request = formation_request([(100.0, 0.0), (0.0, 0.0), (300.0, -400.0)], vertices)
-    plan = CataUFormation().plan(request, rng=rng())
+    # L = 200 px: the penalty then outweighs only short detours (at the default 1000 px it
+    # outweighs 693 px, and robot 2 would give up its vertex A as well).
+    plan = CataUFormation(L=200.0).plan(request, rng=rng())
     assert plan == FormationPlan(assignment=(2, 1, 0), conflicts=1)
     # Without the penalty (or with the collision beyond the horizon) robot 1 takes A.
-    for planner in (CataUFormation(w=0.0), CataUFormation(horizon=5)):
+    for planner in (CataUFormation(L=200.0, w=0.0), CataUFormation(L=200.0, horizon=5)):
         assert planner.plan(request, rng=rng()) == FormationPlan(assignment=(2, 0, 1), conflicts=2)
 
 

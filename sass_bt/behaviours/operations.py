@@ -8,7 +8,7 @@ import numpy as np
 from py_trees.ports import PortInformation as Port
 
 from .. import geometry
-from ..negotiation import sort_queue
+from ..negotiation import rectangle_conflict_sets, sort_queue
 from ..planning.api import (
     FormationPlan,
     FormationRequest,
@@ -157,7 +157,11 @@ def formation_radius(radius: float, n: int, robot_radius: float, gap: float = 3.
 
 
 def formation_vertices(
-    task: TaskInfo, n: int, robot_radius: float, wrecks: tuple[tuple[float, float], ...] = ()
+    task: TaskInfo,
+    n: int,
+    robot_radius: float,
+    wrecks: tuple[tuple[float, float], ...] = (),
+    gap: float = 3.0,
 ) -> np.ndarray:
     """The group's polygon: first vertex North, clockwise, on the (widened) task circle.
 
@@ -165,7 +169,7 @@ def formation_vertices(
     (then widened) by the least amount that frees every vertex, so no robot waits for ever on a
     slot it cannot take.
     """
-    radius = formation_radius(task.radius, n, robot_radius)
+    radius = formation_radius(task.radius, n, robot_radius, gap)
     if not wrecks:
         return geometry.polygon_vertices(task.center, radius, n)
     dead = np.asarray(wrecks, dtype=float).reshape(-1, 2)
@@ -247,7 +251,13 @@ class ExecuteFormation(SassBehaviour):
             io.report("infeasible.formation", key="no task")
             io.command((0.0, 0.0))
             return S.RUNNING
-        verts = formation_vertices(task, len(ranked), max(r.radius for r in ranked), io.wrecks())
+        verts = formation_vertices(
+            task,
+            len(ranked),
+            max(r.radius for r in ranked),
+            io.wrecks(),
+            getattr(io, "formation_gap", 3.0),
+        )
         request = FormationRequest(
             task=task,
             robots=ranked,
@@ -339,7 +349,8 @@ class CommunicateRoute(SassBehaviour):
     def update(self) -> S:
         io = self.io
         mine = self.get_input("proposal")
-        reach = _reach(io.radius, io.step_length)
+        broadcast = _broadcast(io)
+        reach = None if broadcast else _reach(io.radius, io.step_length)
         if not self._posted:
             io.post("route", mine, reach=reach)
             self._posted = True
@@ -349,9 +360,18 @@ class CommunicateRoute(SassBehaviour):
             io.post("route", mine, reach=reach)
             return S.RUNNING
         known = tuple(sorted((v for _, v in got.items), key=lambda p: p[0].id))
-        sets = io.shared(("conflict-sets", known), lambda: _conflict_sets(known))
+        if broadcast:
+            statics = io.static_near(tuple(p[1] for p in known), _reach(io.radius, io.step_length))
+            sets = io.shared(
+                ("rectangle-sets", known, statics), lambda: _rectangle_sets(known, statics)
+            )
+        else:
+            sets = io.shared(("conflict-sets", known), lambda: _conflict_sets(known))
         mine_set = next((cs for cs in sets if io.id in cs), (io.id,))
         by_id = {p[0].id: p for p in known}
+        if broadcast and any(io.id in cs for cs in sets):
+            # In a set, if only with static discs: it plans (the flag is "not straight").
+            by_id = {m: (*by_id[m][:4], True) for m in mine_set}
         if len(mine_set) > 1:
             members = set(mine_set)
             for a, b in io.shared(("conflict-pairs", known), lambda: _pairs(known)):
@@ -359,7 +379,7 @@ class CommunicateRoute(SassBehaviour):
                     io.report("pairs.routing", key=(a, b))
         self._set_output("conflict_set", tuple(by_id[m] for m in mine_set))
         x, y = mine[1]
-        near = 2.0 * reach
+        near = 2.0 * _reach(io.radius, io.step_length)
         self._set_output(
             "others",
             tuple(
@@ -380,6 +400,28 @@ def _pairs(known: tuple) -> list[tuple[int, int]]:
     pairs = geometry.potential_conflicts(pos, step, rad, margin=1e-6)
     ids = [p[0].id for p in known]
     return [(ids[a], ids[b]) for a, b in pairs.tolist()]
+
+
+def _broadcast(io: Any) -> bool:
+    """The authors' routing round: every robot hears every proposal (``routing_round``)."""
+    return getattr(io, "routing_round", "local") == "broadcast"
+
+
+def _rectangle_sets(known: tuple, statics: tuple) -> tuple[tuple[int, ...], ...]:
+    """The authors' conflict sets (step rectangles, Union-Find), static discs linking them.
+
+    A routing robot whose rectangle meets only static discs is a set of its own, so that it
+    plans around them; the others take their straight step.
+    """
+    if not known:
+        return ()
+    pos = np.array([p[1] for p in known] + [(x, y) for x, y, _ in statics], dtype=float)
+    step = np.array([p[2] for p in known] + [(0.0, 0.0)] * len(statics), dtype=float).reshape(-1, 2)
+    rad = np.array([p[0].radius for p in known] + [r for _, _, r in statics], dtype=float)
+    moving = np.arange(len(pos)) < len(known)
+    ids = [p[0].id for p in known]
+    sets = rectangle_conflict_sets(pos, step, rad, moving)
+    return tuple(tuple(ids[i] for i in cs.tolist() if i < len(known)) for cs in sets)
 
 
 def _conflict_sets(known: tuple) -> tuple[tuple[int, ...], ...]:
@@ -439,13 +481,14 @@ class NegotiateRoute(SassBehaviour):
             self._set_output("complete", True)
             return S.SUCCESS
         topic = f"route-queue/{min(m.id for m in members)}/{level}"
+        reach = None if _broadcast(io) else _reach(io.radius, io.step_length)
         if not self._posted:
-            io.post(topic, (queue, ""), reach=_reach(io.radius, io.step_length))
+            io.post(topic, (queue, ""), reach=reach)
             self._posted = True
             return S.RUNNING
         got = io.take(topic)
         if got is None:
-            io.post(topic, (queue, ""), reach=_reach(io.radius, io.step_length))
+            io.post(topic, (queue, ""), reach=reach)
             return S.RUNNING
         self._set_output("received", tuple(v for _, v in got.items[1:]))
         self._set_output("complete", len(got.items) >= len(cset))
@@ -522,6 +565,8 @@ class ExecuteRoute(SassBehaviour):
             return S.SUCCESS
         assert isinstance(plan, RoutingPlan)
         step = plan.steps[queue.index(io.id)]
+        io.report("passes.routing", key=queue, count=plan.passes)
+        io.report("fallbacks.routing", key=queue, count=plan.fallbacks)
         if step == (0.0, 0.0):
             io.report("wait.routing", key=io.id)
         io.command(step)

@@ -47,6 +47,10 @@ def format_summary(s: dict[str, Any]) -> str:
             f"{s['tasks_completed']}/{s['tasks_total']} tasks completed",
         ),
         (
+            "conflicts (paper)",
+            f"{c['paper']} robot-ticks held still short of the goal (the authors' measure)",
+        ),
+        (
             "conflicts",
             f"selection {c['selection']}, formation {c['formation']} "
             f"(+{c['formation_contested']} contested vertices), routing "
@@ -55,17 +59,20 @@ def format_summary(s: dict[str, Any]) -> str:
         ),
         (
             "routing waits",
-            f"{s['routing_waits']} robot-ticks held by routing, {s['safety_holds']} safety stops",
+            f"{s['routing_waits']} robot-ticks held by routing, {s['safety_holds']} safety stops"
+            f", {s['routing_passes']} turns passed, {s['routing_fallbacks']} fallback moves",
         ),
         (
             "communication",
             f"{comm['exchanges']} exchanges, {comm['rounds']} rounds, "
+            f"{comm['routing_exchanges']} routing-round exchanges charged, "
             f"{comm['messages']} messages ({comm['lost']} lost, "
             f"{comm['retried']} retried)",
         ),
         (
             "energy (%)",
-            f"moving {e['moving']:.2f}, idle {e['idle']:.2f}, communication "
+            f"moving {e['moving']:.2f}, held {e['held']:.2f}, performing "
+            f"{e['performing']:.2f}, idle {e['idle']:.2f}, communication "
             f"{e['communication']:.2f}; total {e['total']:.2f}",
         ),
         (

@@ -39,6 +39,8 @@ class Medium:
         self.stats = CommStats()
         self._posts: dict[str, dict[int, tuple[Any, float | None]]] = defaultdict(dict)
         self._inbox: dict[tuple[int, str], Delivery] = {}
+        self.uncharged: tuple[str, ...] = ()
+        """Topic prefixes whose exchanges the simulator charges itself (per exchange)."""
 
     def post(self, k: int, topic: str, datum: Any, *, reach: float | None = None) -> None:
         """Robot ``k`` offers ``datum`` on ``topic``; ``reach`` caps the link length."""
@@ -74,7 +76,8 @@ class Medium:
                 max_rounds=self.settings.max_rounds,
                 patience=self.settings.patience,
             )
-            w.charge_comm(idx, res.rounds)
+            if not topic.startswith(self.uncharged):
+                w.charge_comm(idx, res.rounds)
             st = self.stats
             st.exchanges += 1
             st.rounds += int(res.total_rounds)

@@ -59,6 +59,11 @@ _COUNTS = (
     ("conflicts.routing", "routing conflicts (disagreeing queues)", "conflicts"),
     ("conflicts.routing_pairs", "potential collisions detected by routing", "conflicts"),
     ("conflicts.total", "all conflicts", "conflicts"),
+    (
+        "conflicts.paper",
+        "conflicts, the paper's measure: robot-ticks held still short of the goal",
+        "robot-ticks",
+    ),
     ("routing_waits", "robot-ticks held still by routing (the authors' count)", "robot-ticks"),
     ("safety_holds", "safety stops", "robot-ticks"),
     ("unresolved.selection", "selection negotiations that ended without agreement", "count"),
@@ -74,7 +79,9 @@ _COUNTS = (
 
 _REALS = (
     ("energy.moving", "energy spent moving, all robots", "battery %"),
-    ("energy.idle", "energy spent standing, all robots", "battery %"),
+    ("energy.idle", "energy spent standing without a goal, all robots", "battery %"),
+    ("energy.held", "energy spent held still short of the goal, all robots", "battery %"),
+    ("energy.performing", "energy spent seated performing the task, all robots", "battery %"),
     ("energy.communication", "energy spent communicating (negotiation), all robots", "battery %"),
     ("energy.total", "energy consumed, all robots", "battery %"),
     ("consumed.max", "energy consumed by the robot that consumed most", "battery %"),

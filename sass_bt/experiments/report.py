@@ -89,11 +89,43 @@ def _wilcoxon(diffs: list[float]) -> float | None:
     return float(wilcoxon(nonzero).pvalue)
 
 
+IMPROVED_ROUTING = "priority-stop-go"
+VARIANTS = ("faithful", "improved")
+"""The paper's system (the paper scenarios' defaults: ``paper-stop-go``) and our improved
+routing planner (``priority-stop-go``), compared claim by claim on the same seeds."""
+
+
+def variant_of(axes: dict[str, Any]) -> str:
+    """``improved`` for a cell that swaps in our detouring planner, else ``faithful``."""
+    return "improved" if axes.get("routing") == IMPROVED_ROUTING else "faithful"
+
+
+def find_cell(
+    res: Results, experiment: str, axes: dict[str, Any], variant: str | None = None
+) -> dict[str, Any] | None:
+    """The first cell whose axes include ``axes`` (and of ``variant``, if given)."""
+    if variant is None:
+        return res.find_cell(experiment, axes)
+    exp = res.experiments.get(experiment)
+    if exp is None:
+        return None
+    for c in exp["cells"]:
+        ax = c["axes"]
+        if variant_of(ax) == variant and all(ax.get(k) == v for k, v in axes.items()):
+            return dict(c)
+    return None
+
+
 def compare(
-    res: Results, experiment: str, lower: dict[str, Any], higher: dict[str, Any], metric: str
+    res: Results,
+    experiment: str,
+    lower: dict[str, Any],
+    higher: dict[str, Any],
+    metric: str,
+    variant: str | None = None,
 ) -> Comparison | None:
-    a_cell = res.find_cell(experiment, lower)
-    b_cell = res.find_cell(experiment, higher)
+    a_cell = find_cell(res, experiment, lower, variant)
+    b_cell = find_cell(res, experiment, higher, variant)
     if a_cell is None or b_cell is None:
         return None
     a = res.by_seed(experiment, a_cell["index"], metric)
@@ -112,6 +144,12 @@ def compare(
         ties=sum(1 for d in diffs if d == 0),
         p=_wilcoxon(diffs),
     )
+
+
+def by_variant(verdicts: dict[str, list[str]]) -> str:
+    """One verdict per variant that was measured: ``faithful: …; improved: …``."""
+    parts = [f"{v}: {overall(verdicts[v])}" for v in VARIANTS if verdicts.get(v)]
+    return "; ".join(parts) if parts else NOT_MEASURED
 
 
 def overall(verdicts: Sequence[str]) -> str:
@@ -140,19 +178,29 @@ class Claim:
 
 # ----------------------------------------------------------------------------- the claims
 
-LOW_LAWS = (("Low_E", "High_E"), ("T+Low_E", "T+High_E"))
-KEY_METRICS = ("conflicts.total", "routing_waits", "energy.total")
+LOW_LAWS = (
+    ("Low_E", "High_E"),
+    ("T+Low_E", "T+High_E"),
+    ("T+Low_E", "Low_E"),
+    ("T+Low_E", "High_E"),
+)
+"""Claimed lower first: the low-energy laws against the high ones, T+Low_E against the rest."""
+KEY_METRICS = ("conflicts.paper", "conflicts.total", "energy.total")
 
 
-def _pure_law(res: Results, experiment: str, law: str) -> dict[str, Any] | None:
-    """The cell of ``law`` with the paper's planner (not CATA_U) and conflict handling."""
+def _pure_law(
+    res: Results, experiment: str, law: str, variant: str = "faithful"
+) -> dict[str, Any] | None:
+    """The cell of ``law`` with the paper's formation planner (not CATA_U) and conflict
+    handling, of ``variant``."""
     exp = res.experiments.get(experiment)
     if exp is None:
         return None
     for c in exp["cells"]:
         ax = c["axes"]
         if (
-            ax.get("law") == law
+            variant_of(ax) == variant
+            and ax.get("law") == law
             and ax.get("formation", "distance-matrix") == "distance-matrix"
             and ax.get("conflict_handling", True) is True
             and Path(str(ax.get("scenario", ""))).stem in ("", "dynamic-1-1-1")
@@ -168,28 +216,32 @@ def claim_laws(res: Results) -> Claim:
         "paper §Impact of priority laws (batteries N(90, 30)); also §Static (T+Low_E best) "
         "and Table II (1+1+1)",
     )
-    verdicts: list[str] = []
+    verdicts: dict[str, list[str]] = {v: [] for v in VARIANTS}
     summary: list[str] = []
     for exp, metrics in (
         ("laws", KEY_METRICS),
         ("static", KEY_METRICS),
-        ("dynamic", ("consumed.mean", "conflicts.total")),
+        ("dynamic", ("consumed.mean", "conflicts.paper", "conflicts.total")),
     ):
         if exp not in res.experiments:
             continue
-        for metric in metrics:
-            for low, high in LOW_LAWS:
-                a, b = _pure_law(res, exp, low), _pure_law(res, exp, high)
-                if a is None or b is None:
-                    continue
-                c = compare(res, exp, a, b, metric)
-                if c is None or c.pairs == 0:
-                    continue
-                claim.details.append(f"{exp}, {metric}: {c.line()}")
-                verdicts.append(c.verdict)
-                if metric in ("conflicts.total", "energy.total", "consumed.mean"):
-                    summary.append(f"{exp} {metric} {low} {c.a.mean:.4g} vs {high} {c.b.mean:.4g}")
-    claim.verdict = overall(verdicts)
+        for variant in VARIANTS:
+            for metric in metrics:
+                for low, high in LOW_LAWS:
+                    a = _pure_law(res, exp, low, variant)
+                    b = _pure_law(res, exp, high, variant)
+                    if a is None or b is None:
+                        continue
+                    c = compare(res, exp, a, b, metric, variant)
+                    if c is None or c.pairs == 0:
+                        continue
+                    claim.details.append(f"[{variant}] {exp}, {metric}: {c.line()}")
+                    verdicts[variant].append(c.verdict)
+                    if variant == "faithful" and metric in ("conflicts.paper", "energy.total"):
+                        summary.append(
+                            f"{exp} {metric} {low} {c.a.mean:.4g} vs {high} {c.b.mean:.4g}"
+                        )
+    claim.verdict = by_variant(verdicts)
     claim.measured = "; ".join(summary[:4]) + (" …" if len(summary) > 4 else "")
     for exp in ("laws", "static"):
         why = _laws_why(res, exp)
@@ -248,16 +300,17 @@ def _laws_why(res: Results, experiment: str) -> str:
     d_lo, d_hi = (
         _pair_mean(res, experiment, laws, "distance.total") for laws in (low_laws, high_laws)
     )
-    idle = _pair_mean(res, experiment, low_laws + high_laws, "energy.idle")
-    moving = _pair_mean(res, experiment, low_laws + high_laws, "energy.moving")
-    if e_lo and e_hi and d_lo and d_hi and idle is not None and moving is not None:
+    books = {
+        name: _pair_mean(res, experiment, low_laws + high_laws, f"energy.{name}")
+        for name in ("moving", "held", "performing", "idle", "communication")
+    }
+    if e_lo and e_hi and d_lo and d_hi and all(v is not None for v in books.values()):
         whole = (e_lo + e_hi) / 2
+        shares = ", ".join(f"{name} {100 * (v or 0.0) / whole:.0f} %" for name, v in books.items())
         text += (
             f" Energy differs by {100 * (e_hi - e_lo) / e_lo:+.1f} % and distance by "
-            f"{100 * (d_hi - d_lo) / d_lo:+.1f} % (high against low): only "
-            f"{100 * moving / whole:.0f} % of the energy is spent moving, "
-            f"{100 * idle / whole:.0f} % standing (0.04 % per tick) while the tasks run, "
-            "whatever the law."
+            f"{100 * (d_hi - d_lo) / d_lo:+.1f} % (high against low); the energy goes to "
+            f"{shares} (mean of the four laws)."
         )
     return text
 
@@ -268,49 +321,61 @@ def claim_cata(res: Results) -> Claim:
         "the distance matrix beats CATA_U on conflicts and energy",
         "paper §Static (Low_E vs CATA_U) and §Impact of priority laws (task orders)",
     )
-    verdicts: list[str] = []
+    verdicts: dict[str, list[str]] = {v: [] for v in VARIANTS}
     same_trace = 0
     pairs = 0
     summary: list[str] = []
-    comparisons: list[tuple[str, dict[str, Any], dict[str, Any]]] = []
-    for exp in ("static", "laws"):
-        if exp in res.experiments:
-            comparisons.append(
-                (exp, {"law": "Low_E", "formation": "distance-matrix"}, {"formation": "cata-u"})
-            )
-    if "task-order" in res.experiments:
-        for c in res.experiments["task-order"]["cells"]:
-            if c["axes"].get("formation") == "cata-u":
-                order = c["axes"].get("task_order")
+    comparisons: list[tuple[str, str, dict[str, Any], dict[str, Any]]] = []
+    for variant in VARIANTS:
+        for exp in ("static", "laws"):
+            if exp in res.experiments:
                 comparisons.append(
                     (
-                        "task-order",
-                        {"task_order": order, "formation": "distance-matrix"},
-                        {"task_order": order, "formation": "cata-u"},
+                        exp,
+                        variant,
+                        {"law": "Low_E", "formation": "distance-matrix"},
+                        {"formation": "cata-u"},
                     )
                 )
-    for exp, ours, theirs in comparisons:
-        if res.find_cell(exp, ours) is None:
+        if "task-order" in res.experiments:
+            for c in res.experiments["task-order"]["cells"]:
+                if c["axes"].get("formation") == "cata-u" and variant_of(c["axes"]) == variant:
+                    order = c["axes"].get("task_order")
+                    comparisons.append(
+                        (
+                            "task-order",
+                            variant,
+                            {"task_order": order, "formation": "distance-matrix"},
+                            {"task_order": order, "formation": "cata-u"},
+                        )
+                    )
+    for exp, variant, ours, theirs in comparisons:
+        if find_cell(res, exp, ours, variant) is None:
             ours = {k: v for k, v in ours.items() if k != "formation"}
         for metric in KEY_METRICS:
-            c = compare(res, exp, ours, theirs, metric)
+            c = compare(res, exp, ours, theirs, metric, variant)
             if c is None or c.pairs == 0:
                 continue
-            claim.details.append(f"{exp}, {metric}: {c.line()}")
-            verdicts.append(c.verdict)
-            if metric == "conflicts.total":
+            claim.details.append(f"[{variant}] {exp}, {metric}: {c.line()}")
+            verdicts[variant].append(c.verdict)
+            if metric == "conflicts.paper" and variant == "faithful":
                 summary.append(f"{exp} {c.lower} {c.a.mean:.4g} vs {c.higher} {c.b.mean:.4g}")
-        cmp_trace = compare(res, exp, ours, theirs, "ticks")
+        cmp_trace = compare(res, exp, ours, theirs, "ticks", variant)
         if cmp_trace is not None:
-            a_cell, b_cell = res.find_cell(exp, ours), res.find_cell(exp, theirs)
+            a_cell = find_cell(res, exp, ours, variant)
+            b_cell = find_cell(res, exp, theirs, variant)
             assert a_cell is not None and b_cell is not None
             sa = _digests(res, exp, a_cell["index"])
             sb = _digests(res, exp, b_cell["index"])
             common = set(sa) & set(sb)
             pairs += len(common)
             same_trace += sum(1 for s in common if sa[s] == sb[s])
-    claim.verdict = overall(verdicts)
-    claim.measured = "conflicts: " + "; ".join(summary[:3]) + (" …" if len(summary) > 3 else "")
+    claim.verdict = by_variant(verdicts)
+    claim.measured = (
+        "conflicts (paper's measure): "
+        + "; ".join(summary[:3])
+        + (" …" if len(summary) > 3 else "")
+    )
     if pairs:
         claim.measured += f"; identical runs (same trace digest) in {same_trace}/{pairs} pairs"
     if pairs and same_trace:
@@ -323,7 +388,7 @@ def claim_cata(res: Results) -> Claim:
             "matrix into SASS the same way), so where a penalty does change a choice the "
             "conflicts that follow go either way: there is no systematic winner."
         )
-    if claim.verdict != SUPPORTED and verdicts:
+    if not claim.verdict.startswith(f"faithful: {SUPPORTED}") and any(verdicts.values()):
         claim.why.append(
             "The paper's explanation (CATA_U resolves conflicts only at routing) does not "
             "apply to our CATA_U: it is a formation planner inside the same negotiation, so "
@@ -351,45 +416,50 @@ def claim_scale(res: Results) -> Claim:
         return claim
     from scipy.stats import spearmanr
 
-    verdicts = []
+    verdicts: dict[str, list[str]] = {v: [] for v in VARIANTS}
     parts = []
-    for metric in (
-        "conflicts.total",
-        "routing_waits",
-        "energy.communication_share",
-        "energy.communication_per_task",
-    ):
-        xs: list[float] = []
-        ys: list[float] = []
-        means = []
-        for k, c in enumerate(exp["cells"]):
-            vals = res.values("scale", c["index"], metric)
-            xs.extend([float(k)] * len(vals))
-            ys.extend(vals)
-            means.append(f"{c['label']} {stat(vals)}")
-        if len(set(ys)) < 2:
-            continue
-        rho, p = spearmanr(xs, ys)
-        rho, p = float(rho), float(p)
-        if metric in ("conflicts.total", "energy.communication_share"):
-            verdicts.append(
-                SUPPORTED
-                if rho > 0 and p < ALPHA
-                else CONTRADICTED
-                if rho < 0 and p < ALPHA
-                else "no significant trend"
+    tested = ("conflicts.paper", "energy.communication_share")
+    for variant in VARIANTS:
+        cells = [c for c in exp["cells"] if variant_of(c["axes"]) == variant]
+        for metric in (
+            "conflicts.paper",
+            "energy.communication_share",
+            "conflicts.total",
+            "energy.communication_per_task",
+        ):
+            xs: list[float] = []
+            ys: list[float] = []
+            means = []
+            for k, c in enumerate(cells):
+                vals = res.values("scale", c["index"], metric)
+                xs.extend([float(k)] * len(vals))
+                ys.extend(vals)
+                means.append(f"{c['label']} {stat(vals)}")
+            if len(set(ys)) < 2:
+                continue
+            rho, p = spearmanr(xs, ys)
+            rho, p = float(rho), float(p)
+            if metric in tested:
+                verdicts[variant].append(
+                    SUPPORTED
+                    if rho > 0 and p < ALPHA
+                    else CONTRADICTED
+                    if rho < 0 and p < ALPHA
+                    else "no significant trend"
+                )
+                parts.append(f"[{variant}] {metric} ρ = {rho:+.2f}")
+            claim.details.append(
+                f"[{variant}] {metric}: {'; '.join(means)} — Spearman ρ = {rho:+.2f}, "
+                f"p = {p:.3g}" + ("" if metric in tested else " (context)")
             )
-            parts.append(f"{metric} ρ = {rho:+.2f}")
-        claim.details.append(
-            f"{metric}: {'; '.join(means)} — Spearman ρ = {rho:+.2f}, p = {p:.3g}"
-            + ("" if metric in ("conflicts.total", "energy.communication_share") else " (context)")
-        )
-    claim.verdict = overall(verdicts)
+    claim.verdict = by_variant(verdicts)
     claim.measured = ", ".join(parts)
-    if claim.verdict != SUPPORTED and verdicts:
+    if not claim.verdict.startswith(f"faithful: {SUPPORTED};") and any(verdicts.values()):
         per_robot = []
         for c in exp["cells"]:
-            conflicts = _mean(res, "scale", c["axes"], "conflicts.total")
+            if variant_of(c["axes"]) != "faithful":
+                continue
+            conflicts = _mean(res, "scale", c["axes"], "conflicts.paper")
             robots = _robots(res, "scale", c["axes"])
             if conflicts is not None and robots:
                 per_robot.append(f"{c['label']} {conflicts / robots:.1f}")
@@ -417,28 +487,38 @@ def claim_third(res: Results) -> Claim:
     exp = res.experiments.get("static")
     if exp is None:
         return claim
-    shares = []
+    shares: dict[str, list[float]] = {v: [] for v in VARIANTS}
     for c in exp["cells"]:
         s = res.stat("static", c["index"], "energy.communication_share")
-        shares.append(s.mean)
-        claim.details.append(f"{c['label']}: communication share {s}")
-    if not shares:
+        if not s.n:
+            continue
+        variant = variant_of(c["axes"])
+        shares[variant].append(s.mean)
+        claim.details.append(f"[{variant}] {c['label']}: communication share {s}")
+    if not any(shares.values()):
         return claim
-    mean = sum(shares) / len(shares)
-    claim.measured = (
-        f"communication share {100 * mean:.1f} % of the energy consumed (mean over cells)"
+    verdicts: dict[str, list[str]] = {v: [] for v in VARIANTS}
+    measured = []
+    for variant, values in shares.items():
+        if not values:
+            continue
+        mean = sum(values) / len(values)
+        measured.append(f"{variant} {100 * mean:.1f} %")
+        verdicts[variant].append(SUPPORTED if 0.25 <= mean <= 0.42 else NOT_SUPPORTED)
+    claim.measured = "communication share of the energy consumed (mean over cells): " + ", ".join(
+        measured
     )
-    claim.verdict = SUPPORTED if 0.25 <= mean <= 0.42 else NOT_SUPPORTED
+    claim.verdict = by_variant(verdicts)
     have, need = _rounds_per_tick(res, "static")
-    if claim.verdict != SUPPORTED and have is not None and need is not None:
+    if NOT_SUPPORTED in claim.verdict and have is not None and need is not None:
         claim.why.append(
-            "We charge 0.01 % per DCM round per participating robot and count rounds exactly "
-            f"(SPEC §2). A robot took part in {have:.2f} rounds per tick on average; for "
-            "communication to cost half as much as moving and standing together (a third of "
-            f"the total) it would have had to take part in {need:.1f}. The authors' code "
-            "charged 0.01 % for every resend of a blocking broadcast loop, a wall-clock "
-            "artefact that grows with the time robots wait for each other (SPEC §2), which "
-            "is where their third comes from."
+            "We charge 0.01 % per exchange (a DCM round) per participating robot and count "
+            f"them exactly (SPEC §2). A robot took part in {have:.2f} exchanges per tick on "
+            "average over the cells; for communication to cost half as much as moving and "
+            f"standing together (a third of the total) it would take {need:.1f}. The "
+            "faithful variant makes the authors' exchanges every routing round (3 for every "
+            "robot, 5 more in a conflict set, seated robots included); the improved planner "
+            "exchanges proposals only within collision reach and seated robots fall silent."
         )
     return claim
 
@@ -668,9 +748,12 @@ def _table_ii(res: Results) -> list[str]:
 def _experiment_tables(res: Results) -> list[str]:
     lines = ["## Measured, per experiment", ""]
     shown = (
+        "conflicts.paper",
         "conflicts.total",
-        "routing_waits",
         "energy.total",
+        "energy.moving",
+        "energy.held",
+        "energy.performing",
         "energy.communication",
         "energy.communication_share",
         "distance.total",
@@ -771,10 +854,17 @@ def render(res: Results) -> str:
         f"**{CONTRADICTED}** when the opposite holds at p < {ALPHA}; otherwise there is no "
         "significant difference (or the runs are identical). A claim is supported when all "
         "its comparisons are, partly supported when some are.",
-        "- Conflicts (`conflicts.total`) add the stages' disagreements (selection, formation, "
-        "routing), the formation vertices a robot found taken by one ahead of it, and the "
-        "potential collisions routing detected; `routing_waits` is the authors' own count, "
-        "robot-ticks held still by routing. Energy is battery % summed over robots.",
+        "- `conflicts.paper` is the paper's measure and the headline: per robot, the ticks "
+        "(routing rounds) it was held still short of its goal, summed over robots. Our "
+        "per-stage conflicts (`conflicts.total`) add the stages' disagreements (selection, "
+        "formation, routing), the formation vertices a robot found taken by one ahead of it, "
+        "and the potential collisions routing detected. Energy is battery % summed over "
+        "robots: moving, held still short of the goal (idle rate), seated performing a task "
+        "(performing rate), standing without a goal (idle rate) and communication.",
+        "- Each claim is checked for the faithful variant (the paper's system: "
+        "`paper-stop-go`, every robot in every routing round) and for the improved planner "
+        "(`priority-stop-go`, proposals within collision reach), each on its own cells and "
+        "the same seeds; `[faithful]` and `[improved]` mark the comparisons.",
         "- Model choices behind the numbers are in `docs/model.md`. Metric definitions:",
         "",
     ]

@@ -150,6 +150,10 @@ class RoutingPlan:
 
     steps: tuple[Point, ...]
     waits: int = 0
+    passes: int = 0
+    """Agents that could not move and passed the turn to the next in the queue."""
+    fallbacks: int = 0
+    """Moves that left the planner's own rule for a fallback (a planner's documented rule)."""
 
 
 # --------------------------------------------------------------------------- protocols

@@ -22,6 +22,8 @@ class EnergyCosts:
     move: float = 0.1
     idle: float = 0.04
     comm_round: float = 0.01
+    performing: float = 0.0
+    """Per tick seated on the formation vertex of a task (the authors' robots paid nothing)."""
     critical: float = 0.0
     """At or below this battery the basic need is unmet: stop taking tasks, recharge."""
     resume: float = 90.0
@@ -46,12 +48,23 @@ class CommSettings:
     """Ticks of missed heartbeats after which the others notice a robot is gone."""
 
 
+SORTS = ("stepwise", "joint")
+ROUTING_ROUNDS = ("local", "broadcast")
+
+
 @dataclasses.dataclass(frozen=True)
 class NegotiationSettings:
     battery_resolution: float = 1.0
     max_attempts: int = 6
     rounds_per_tick: int = 16
     stall_patience: int = 20
+    sort: str = "stepwise"
+    """``joint``: the law is one sort key (the authors' code); ``stepwise``: one more key per
+    conflict (Alg. 2 read literally)."""
+    routing_round: str = "local"
+    """``broadcast``: every robot with a goal takes part in every routing round as in the
+    authors' loop (rectangle conflict sets, exchanges charged per round); ``local``: only
+    routing robots within collision reach exchange proposals."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -97,6 +110,8 @@ class Scenario:
     dt: float = 0.1
     failures: tuple[Failure, ...] = ()
     chargers: tuple[Charger, ...] = ()
+    formation_gap: float = 3.0
+    """Free robot radii kept between seated neighbours: circles are widened to keep it."""
 
     @property
     def n_robots(self) -> int:
@@ -252,10 +267,11 @@ def build_scenario(
     swapped = {k for k in planner_map if planner_map[k] != file_names[k]}
     _check_planners(r, planner_map, planner_params, swapped=swapped)
 
-    world = r.mapping(top.get("world"), ("world",), {"width", "height", "dt"})
+    world = r.mapping(top.get("world"), ("world",), {"width", "height", "dt", "formation_gap"})
     width = r.number(world.get("width", 1500.0), ("world", "width"), lo=0, strict_lo=True)
     height = r.number(world.get("height", 900.0), ("world", "height"), lo=0, strict_lo=True)
     dt = r.number(world.get("dt", 0.1), ("world", "dt"), lo=0, strict_lo=True)
+    formation_gap = r.number(world.get("formation_gap", 3.0), ("world", "formation_gap"), lo=0)
 
     rng = np.random.default_rng(seed_value)
     robots = r.mapping(
@@ -284,7 +300,7 @@ def build_scenario(
     energy_map = r.mapping(
         top.get("energy"),
         ("energy",),
-        {"move", "idle", "comm_round", "critical", "resume", "charge_rate"},
+        {"move", "idle", "comm_round", "performing", "critical", "resume", "charge_rate"},
     )
     energy = EnergyCosts(
         **{
@@ -325,8 +341,23 @@ def build_scenario(
     neg_map = r.mapping(
         top.get("negotiation"),
         ("negotiation",),
-        {"battery_resolution", "max_attempts", "rounds_per_tick", "stall_patience"},
+        {
+            "battery_resolution",
+            "max_attempts",
+            "rounds_per_tick",
+            "stall_patience",
+            "sort",
+            "routing_round",
+        },
     )
+    for field, allowed in (("sort", SORTS), ("routing_round", ROUTING_ROUNDS)):
+        value = neg_map.get(field)
+        if value is not None and value not in allowed:
+            raise r.fail(
+                ("negotiation", field),
+                f"unknown {field} {value!r}",
+                f"one of {', '.join(allowed)}",
+            )
     negotiation = NegotiationSettings(
         battery_resolution=r.number(
             neg_map.get("battery_resolution", 1.0), ("negotiation", "battery_resolution"), lo=0
@@ -346,6 +377,8 @@ def build_scenario(
             lo=0,
             integer=True,
         ),
+        sort=str(neg_map.get("sort", "stepwise")),
+        routing_round=str(neg_map.get("routing_round", "local")),
     )
     tasks = _tasks(r, top.get("tasks"), top.get("task_order"))
     _check_feasible(r, tasks, n, caps)
@@ -371,6 +404,7 @@ def build_scenario(
         width=width,
         height=height,
         dt=dt,
+        formation_gap=formation_gap,
         failures=failures,
         chargers=chargers,
     )
@@ -502,15 +536,16 @@ def _batteries(r: _Reader, spec: Any, n: int, rng: np.random.Generator) -> np.nd
             )
         vals = np.array([r.number(v, (*where, i)) for i, v in enumerate(spec)])
     else:
-        m = r.mapping(spec, where, {"distribution", "mean", "std", "value"})
+        m = r.mapping(spec, where, {"distribution", "mean", "std", "value", "min"})
         dist = m.get("distribution", "normal")
         if dist == "constant":
             vals = np.full(n, r.number(m.get("value", 100.0), (*where, "value")))
         elif dist == "normal":
             mean = r.number(m.get("mean", 90.0), (*where, "mean"))
             std = r.number(m.get("std", 10.0), (*where, "std"), lo=0)
+            floor = r.number(m.get("min", 1.0), (*where, "min"), lo=0, hi=100, strict_lo=True)
             vals = rng.normal(mean, std, n)
-            vals = np.clip(vals, 1.0, 100.0)
+            vals = np.clip(vals, floor, 100.0)
         else:
             raise r.fail(
                 (*where, "distribution"),

@@ -97,6 +97,16 @@ class RobotInterface:
         (this robot's own disc excluded)."""
         return self._sim.static_near(points, reach, exclude=self.index)
 
+    @property
+    def formation_gap(self) -> float:
+        """Free robot radii kept between seated neighbours (the circle is widened for it)."""
+        return self._sim.scenario.formation_gap
+
+    @property
+    def routing_round(self) -> str:
+        """``broadcast`` (the authors' routing round) or ``local`` (proposals within reach)."""
+        return self._sim.scenario.negotiation.routing_round
+
     def priority_keys(self) -> list[SortKey]:
         sc = self._sim.scenario
         return law_keys(
@@ -104,6 +114,7 @@ class RobotInterface:
             task_rank=self._sim.task_rank,
             battery_resolution=sc.negotiation.battery_resolution,
             stall_patience=sc.negotiation.stall_patience,
+            joint=sc.negotiation.sort == "joint",
         )
 
     # -------------------------------------------------------------- radio

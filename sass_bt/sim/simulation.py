@@ -18,8 +18,9 @@ import numpy as np
 import py_trees
 from scipy.spatial import cKDTree
 
+from .. import geometry
 from ..comm.radio import Medium
-from ..negotiation import task_ranks
+from ..negotiation import rectangle_conflict_sets, task_ranks
 from ..planning import registry
 from ..planning.api import TaskInfo
 from ..scenario.schema import Scenario, resolve_path
@@ -49,6 +50,9 @@ class Simulation:
         self.world = World(scenario)
         seeds = np.random.SeedSequence(scenario.seed).spawn(2)
         self.medium = Medium(self.world, rng=np.random.default_rng(seeds[0]))
+        self.broadcast_routing = scenario.negotiation.routing_round == "broadcast"
+        if self.broadcast_routing:
+            self.medium.uncharged = ("route",)
         self.planner_rng = np.random.default_rng(seeds[1])
         self.metrics = Metrics()
         self.planners = {
@@ -213,6 +217,8 @@ class Simulation:
             if not pending:
                 break
         self.medium.end_tick()
+        if self.broadcast_routing and self._routing.any():
+            self._charge_routing_round()
         w.execute(self.commands)
         self._record_formations(goal_before)
         if w.advance_tasks():
@@ -224,6 +230,29 @@ class Simulation:
             observe(self)
         self.trace.record(w, [self.robots[k].stage if w.alive[k] else "dead" for k in range(w.n)])
         w.tick += 1
+
+    def _charge_routing_round(self) -> None:
+        """The authors' routing round, charged per exchange: every robot with a goal or a
+        seat (routing or seated) broadcasts its coordinates, its step rectangle and its
+        conflict set (3 exchanges); members of a conflict set then exchange task ids,
+        batteries, queues, agreement and the deadlock flag (5 more). Each exchange costs a
+        participant one ``comm_round``."""
+        w = self.world
+        has_goal = ~np.isnan(w.goal[:, 0])
+        idx = np.flatnonzero(w.alive & (has_goal | w.seated | self._routing))
+        routing = self._routing[idx]
+        steps = np.zeros((len(idx), 2))
+        if routing.any():
+            moving = idx[routing]
+            steps[routing] = geometry.step_toward(
+                w.position[moving], w.goal[moving], w.step_length[moving]
+            )
+        sets = rectangle_conflict_sets(w.position[idx], steps, w.radius[idx], routing)
+        exchanges = np.full(len(idx), 3, dtype=np.int64)
+        for members in sets:
+            exchanges[members] += 5
+        w.charge_comm(idx, exchanges)
+        self.metrics.counts["exchange.routing"] += int(exchanges.sum())
 
     def wrecks(self) -> tuple[tuple[float, float], ...]:
         w = self.world

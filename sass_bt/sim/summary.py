@@ -34,6 +34,8 @@ def summarise(sim: Simulation, status: str) -> dict[str, Any]:
         + conflicts["routing"]
         + conflicts["routing_pairs"]
     )
+    # The authors' measure: robot-ticks held still short of the goal, from routing start.
+    conflicts["paper"] = int(led.held_ticks.sum())
     consumed = w.initial_battery - w.battery
     planned = sum(r[2] for r in sim.formation_records)
     best = sum(r[3] for r in sim.formation_records)
@@ -59,6 +61,9 @@ def summarise(sim: Simulation, status: str) -> dict[str, Any]:
         "tasks": tasks,
         "conflicts": conflicts,
         "routing_waits": int(c["wait.routing"]),
+        "routing_passes": int(c["passes.routing"]),
+        "routing_fallbacks": int(c["fallbacks.routing"]),
+        "held_per_robot": led.held_ticks.tolist(),
         "safety_holds": int(w.safety_holds),
         "unresolved": {s: int(c[f"unresolved.{s}"]) for s in ("selection", "formation", "routing")},
         "infeasible": {s: int(c[f"infeasible.{s}"]) for s in ("selection", "formation", "routing")},
@@ -66,6 +71,7 @@ def summarise(sim: Simulation, status: str) -> dict[str, Any]:
             "exchanges": sim.medium.stats.exchanges,
             "rounds": sim.medium.stats.rounds,
             "robot_rounds": int(led.comm_rounds.sum()),
+            "routing_exchanges": int(c["exchange.routing"]),
             "messages": sim.medium.stats.messages,
             "lost": sim.medium.stats.lost,
             "retried": sim.medium.stats.retried,
@@ -73,12 +79,16 @@ def summarise(sim: Simulation, status: str) -> dict[str, Any]:
         "energy": {
             "moving": float(led.move.sum()),
             "idle": float(led.idle.sum()),
+            "held": float(led.held.sum()),
+            "performing": float(led.performing.sum()),
             "communication": float(led.comm.sum()),
             "charged": float(led.charged.sum()),
             "total": float(consumed.sum() + led.charged.sum()),
             "per_robot": {
                 "moving": led.move.tolist(),
                 "idle": led.idle.tolist(),
+                "held": led.held.tolist(),
+                "performing": led.performing.tolist(),
                 "communication": led.comm.tolist(),
                 "charged": led.charged.tolist(),
                 "consumed": consumed.tolist(),

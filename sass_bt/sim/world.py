@@ -37,10 +37,17 @@ class Ledger:
 
     move: np.ndarray
     idle: np.ndarray
+    """Standing still without a goal (waiting for a task, deliberating, standing by)."""
     comm: np.ndarray
     distance: np.ndarray
     comm_rounds: np.ndarray
     charged: np.ndarray
+    held: np.ndarray
+    """Standing still short of the goal: held by routing (the paper's "non-moving status")."""
+    performing: np.ndarray
+    """Seated on the goal, performing the task (``energy.performing`` a tick)."""
+    held_ticks: np.ndarray
+    """Ticks held still short of the goal: the authors' conflict measure."""
 
     @classmethod
     def zeros(cls, n: int) -> Ledger:
@@ -51,6 +58,9 @@ class Ledger:
             distance=np.zeros(n),
             comm_rounds=np.zeros(n, dtype=np.int64),
             charged=np.zeros(n),
+            held=np.zeros(n),
+            performing=np.zeros(n),
+            held_ticks=np.zeros(n, dtype=np.int64),
         )
 
 
@@ -81,6 +91,7 @@ class World:
         self.assigned = np.zeros(n, dtype=np.int64)  # task id per robot, 0 = none
         self.stalled = np.zeros(n, dtype=np.int64)  # ticks held still short of the goal
         self.charging = np.zeros(n, dtype=bool)  # asked to charge this tick
+        self.seated = np.zeros(n, dtype=bool)  # on the vertex of a task it completed
         self._failures = {(f.tick, f.robot - 1) for f in scenario.failures}
 
     # ------------------------------------------------------------------ tasks
@@ -127,6 +138,7 @@ class World:
                 t.completed_at = self.tick
                 self.assigned[members] = 0
                 self.goal[members] = np.nan
+                self.seated[members] = True
                 finished = True
         return finished
 
@@ -179,19 +191,26 @@ class World:
         dist = np.linalg.norm(steps, axis=1)
         self.ledger.distance += dist
         moving = dist > 0
+        has_goal = ~np.isnan(self.goal[:, 0])
+        gap = np.linalg.norm(self.position - np.nan_to_num(self.goal), axis=1)
+        off_goal = has_goal & (gap > 1e-6)
+        led = self.ledger
         for k in np.flatnonzero(self.alive).tolist():
             if moving[k]:
-                self._spend(k, self.costs.move * dist[k] / self.step_length[k], self.ledger.move)
+                self._spend(k, self.costs.move * dist[k] / self.step_length[k], led.move)
+            elif off_goal[k]:
+                led.held_ticks[k] += 1
+                self._spend(k, self.costs.idle, led.held)
+            elif has_goal[k] or self.seated[k]:
+                self._spend(k, self.costs.performing, led.performing)
             else:
-                self._spend(k, self.costs.idle, self.ledger.idle)
+                self._spend(k, self.costs.idle, led.idle)
         for k in np.flatnonzero(self.charging & self.alive & ~moving).tolist():
             gain = min(self.costs.charge_rate, 100.0 - self.battery[k])
             self.battery[k] += gain
             self.ledger.charged[k] += gain
         self.charging[:] = False
         self.last_step = steps
-        has_goal = ~np.isnan(self.goal[:, 0])
-        gap = np.linalg.norm(self.position - np.nan_to_num(self.goal), axis=1)
-        off_goal = has_goal & (gap > 1e-6)
+        self.seated &= ~moving & ~has_goal
         self.stalled = np.where(off_goal & ~moving & self.alive, self.stalled + 1, 0)
         return steps

@@ -1,5 +1,5 @@
-# SPEC §7 "dynamic": the nine rows of the paper's Table II. Tasks 1+1+1 (each released when
-# the one before is done), 1+2 and 2+1; the four laws on 1+1+1 with conflict handling,
+# SPEC §7 "dynamic": the nine rows of the paper's Table II. Tasks 1+1+1 (released by time at
+# 5 / 30 / 60 s), 1+2 and 2+1; the four laws on 1+1+1 with conflict handling,
 # T+Low_E on the others, and T+Low_E on all three without conflict handling
 # (trees/sass-no-conflict.yaml). Energy consumed per robot, max / min / mean; ten trials.
 format: 1
@@ -30,6 +30,12 @@ figures:
     metrics: [consumed.max, consumed.min, consumed.mean]
     ylabel: "battery % consumed per robot"
     legend: {consumed.max: max, consumed.min: min, consumed.mean: mean}
+  - name: conflicts
+    title: "Dynamic tasks: conflict frequency"
+    metrics: [conflicts.paper, conflicts.total]
+    ylabel: count
+    legend: {conflicts.paper: "conflicts, the paper's measure (robot-ticks held still)",
+             conflicts.total: "our per-stage conflicts (all stages)"}
   - name: energy
     title: "Dynamic tasks: total energy with and without negotiation cost"
     metrics: [energy.total, energy.without_communication]

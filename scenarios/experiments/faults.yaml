@@ -20,7 +20,9 @@ figures:
     ylabel: "tasks completed (of 3)"
   - name: conflicts
     title: "Faults: conflicts"
-    metrics: [conflicts.total]
+    metrics: [conflicts.paper, conflicts.total]
+    legend: {conflicts.paper: "the paper's measure (robot-ticks held still)",
+             conflicts.total: "our per-stage conflicts"}
     ylabel: count
   - name: energy
     title: "Faults: energy"

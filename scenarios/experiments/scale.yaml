@@ -9,13 +9,18 @@ sweep:
   - {scenario: scenarios/r10-t2.yaml, label: R10+T2}
   - {scenario: scenarios/r15-t3.yaml, label: R15+T3}
   - {scenario: scenarios/r20-t4.yaml, label: R20+T4}
+  # The improved planner on the same layouts and seeds.
+  - {scenario: scenarios/r5-t1.yaml, routing: priority-stop-go, set.negotiation.routing_round: local, label: R5+T1 improved}
+  - {scenario: scenarios/r10-t2.yaml, routing: priority-stop-go, set.negotiation.routing_round: local, label: R10+T2 improved}
+  - {scenario: scenarios/r15-t3.yaml, routing: priority-stop-go, set.negotiation.routing_round: local, label: R15+T3 improved}
+  - {scenario: scenarios/r20-t4.yaml, routing: priority-stop-go, set.negotiation.routing_round: local, label: R20+T4 improved}
 figures:
   - name: conflicts
     title: "Scale: conflict frequency"
-    metrics: [conflicts.total, routing_waits]
+    metrics: [conflicts.paper, conflicts.total]
     ylabel: count
-    legend: {conflicts.total: "conflicts (all stages)",
-             routing_waits: "robot-ticks held by routing (authors' count)"}
+    legend: {conflicts.paper: "conflicts, the paper's measure (robot-ticks held still)",
+             conflicts.total: "our per-stage conflicts (all stages)"}
   - name: comm-vs-moving
     title: "Scale: communication vs moving energy"
     metrics: [energy.communication, energy.moving]

@@ -13,14 +13,14 @@ sweep:
   label: "{formation} {task_order}"
 figures:
   - name: conflicts
-    title: "Task orders: conflict frequency"
+    title: "Task orders: our per-stage conflicts"
     metrics: [conflicts.total]
     x: task_order
     group: formation
     ylabel: "conflicts (all stages)"
   - name: routing-waits
-    title: "Task orders: robot-ticks held by routing"
-    metrics: [routing_waits]
+    title: "Task orders: conflicts, the paper's measure (robot-ticks held still)"
+    metrics: [conflicts.paper]
     x: task_order
     group: formation
     ylabel: robot-ticks

@@ -18,7 +18,7 @@ robots:
   positions: [[55, 447], [127, 465], [139, 710], [57, 311], [125, 325], [124, 103], [132, 626],
               [56, 677], [58, 527], [118, 382], [59, 380], [57, 758], [131, 245], [58, 235],
               [121, 163], [63, 98], [127, 546], [54, 606], [131, 778], [66, 165]]
-energy: {move: 0.1, idle: 0.04, comm_round: 0.01}
+energy: {move: 0.1, idle: 0.04, comm_round: 0.01, performing: 0.04}
 comm: {loss: 0.0, max_rounds: 50}
 tasks:
   - {id: 1, center: [325, 475], radius: 200, duration: 400, min_robots: 4, capabilities: [lift], release: {tick: 50}}

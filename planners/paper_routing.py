@@ -1,0 +1,281 @@
+"""The authors' routing: stop and go by priority, one mover per conflict set.
+
+The agents of one conflict set arrive in agreed priority order. Only the first agent that has
+not arrived moves; every other agent holds still (and pays the idle rate). The mover heads for
+its goal and, when the closest other member of its set lies inside its collision cone, turns
+away from it as the authors' code does: with ``d`` the distance to that member, ``θ =
+atan(2R / (d − 2R))`` the cone's half-angle and ``θ₁`` the angle between the heading and the
+member, the new heading is ``heading + (θ − θ₁) + 10° + 7 rad``. The heading returns to the
+goal after each move (the next request starts from the goal direction again).
+
+The authors' robots took that step without looking; two discs here must never overlap, so
+two rules, each counted in the plan, keep the set from stalling where the plain rule would:
+
+* ``fallbacks``: when the turned step would touch a disc, the mover tries the straight step
+  toward its goal (or, when static discs lie on that line, toward the next corner of the
+  shortest way around them), then full steps turned by growing angles on either side;
+* ``passes``: when none of these is free, the mover passes the turn to the next agent of the
+  queue, as an agent already at its goal does in the authors' code.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from typing import Any, ClassVar
+
+import numpy as np
+
+from sass_bt import geometry
+from sass_bt.planning.api import Infeasible, Parameter, RoutingPlan, RoutingRequest
+
+_AT_GOAL = 1e-9
+"""An agent nearer than this to its goal is there: it passes the turn."""
+
+_OVERLAP_TOL = 1e-9
+"""Start positions closer than ``r_i + r_j − tol`` are an overlap (the request is infeasible)."""
+
+
+class PaperStopGo:
+    """The authors' stop-and-go: the queue's first agent moves, turning away; the rest wait."""
+
+    ID: ClassVar[str] = "paper-stop-go"
+    KIND: ClassVar[str] = "routing"
+    PARAMETERS: ClassVar[tuple[Parameter, ...]] = (
+        Parameter(
+            "turn_degrees",
+            float,
+            10.0,
+            "Extra turn in degrees beyond the collision cone (the authors' 10°).",
+        ),
+        Parameter(
+            "turn_radians",
+            float,
+            7.0,
+            "Further turn in radians added by the authors' code (7 rad, about 41° mod 2π).",
+        ),
+        Parameter(
+            "fallback_angles",
+            tuple,
+            (15.0, 30.0, 45.0, 60.0, 75.0, 90.0, 120.0, 150.0, 180.0),
+            "Turns in degrees, each on both sides, tried when neither the turned nor the "
+            "straight step is free; () disables them.",
+        ),
+        Parameter(
+            "geodesic",
+            bool,
+            True,
+            "The straight fallback steers for the next corner of the shortest way around "
+            "the static discs instead of straight at the goal.",
+        ),
+        Parameter(
+            "clearance",
+            float,
+            1e-6,
+            "Extra gap kept between discs so that rounding never produces an overlap.",
+        ),
+    )
+
+    def __init__(self, **params: Any) -> None:
+        known = {p.name: p for p in self.PARAMETERS}
+        for name in params:
+            if name not in known:
+                close = difflib.get_close_matches(name, known, n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                raise TypeError(
+                    f"{self.ID}: unknown parameter {name!r}{hint}; known: {', '.join(known)}"
+                )
+        values = {p.name: params.get(p.name, p.default) for p in self.PARAMETERS}
+        self.turn_degrees: float = _number(values["turn_degrees"], "turn_degrees", self.ID)
+        self.turn_radians: float = _number(values["turn_radians"], "turn_radians", self.ID)
+        self.fallback_angles: tuple[float, ...] = _angles(values["fallback_angles"], self.ID)
+        if not isinstance(values["geodesic"], bool):
+            raise TypeError(f"{self.ID}: geodesic must be a bool, got {values['geodesic']!r}")
+        self.geodesic: bool = values["geodesic"]
+        clearance = _number(values["clearance"], "clearance", self.ID)
+        if clearance < 0.0:
+            raise ValueError(f"{self.ID}: clearance must be ≥ 0, got {clearance!r}")
+        self.clearance: float = clearance
+
+    def __repr__(self) -> str:
+        inner = ", ".join(f"{p.name}={getattr(self, p.name)!r}" for p in self.PARAMETERS)
+        return f"PaperStopGo({inner})"
+
+    # ----------------------------------------------------------------------- planning
+
+    def plan(
+        self, request: RoutingRequest, *, rng: np.random.Generator
+    ) -> RoutingPlan | Infeasible:
+        """One tick: one mover for the set, everyone else waits; ``rng`` is unused."""
+        del rng
+        agents = request.agents
+        if not agents:
+            return RoutingPlan(steps=(), waits=0)
+        pos = np.array([a.position for a in agents], dtype=float).reshape(-1, 2)
+        goal = np.array([a.goal for a in agents], dtype=float).reshape(-1, 2)
+        rad = np.array([a.radius for a in agents], dtype=float)
+        obstacles = np.array(request.obstacles, dtype=float).reshape(-1, 3)
+        moving = np.array(request.moving, dtype=float).reshape(-1, 5)
+        problem = _start_overlap(request, pos, rad, obstacles)
+        if problem is not None:
+            return Infeasible(problem)
+        arrived = np.hypot(*(goal - pos).T) < _AT_GOAL
+        steps = [(0.0, 0.0)] * len(agents)
+        fallbacks = passes = 0
+        for k in range(len(agents)):
+            if arrived[k]:
+                continue  # already there: it passes the turn
+            options = self._options(k, pos, goal, rad, agents[k].step, obstacles)
+            free = self._free(k, pos, rad, options, obstacles, moving)
+            hits = np.flatnonzero(free)
+            if len(hits) == 0:
+                passes += 1
+                continue
+            first = int(hits[0])
+            fallbacks += int(first > 0)
+            steps[k] = (float(options[first, 0]), float(options[first, 1]))
+            break
+        waits = sum(1 for k in range(len(agents)) if not arrived[k] and steps[k] == (0.0, 0.0))
+        return RoutingPlan(steps=tuple(steps), waits=waits, passes=passes, fallbacks=fallbacks)
+
+    def _options(
+        self,
+        k: int,
+        pos: np.ndarray,
+        goal: np.ndarray,
+        rad: np.ndarray,
+        step: float,
+        obstacles: np.ndarray,
+    ) -> np.ndarray:
+        """The mover's steps, best first: the authors' (turned) step, then the fallbacks."""
+        here = pos[k]
+        to_goal = goal[k] - here
+        distance = math.hypot(float(to_goal[0]), float(to_goal[1]))
+        heading = math.atan2(float(to_goal[1]), float(to_goal[0]))
+        straight = to_goal / distance * min(step, distance)
+        # The closest other member of the set (agents and the static discs handed along).
+        others = np.concatenate((np.delete(pos, k, axis=0), obstacles[:, :2]))
+        turned = False
+        first = straight
+        if len(others):
+            rel = others - here
+            gaps = np.hypot(rel[:, 0], rel[:, 1])
+            near = int(np.argmin(gaps))
+            d = float(gaps[near])
+            two_r = 2.0 * float(rad[k])
+            theta = math.pi / 2.0 if d <= two_r else math.atan(two_r / (d - two_r))
+            cosine = float(np.dot(rel[near], to_goal)) / (d * distance) if d > 0 else 1.0
+            theta1 = math.acos(max(-1.0, min(1.0, cosine)))
+            if theta1 < theta:
+                angle = heading + (theta - theta1) + math.radians(self.turn_degrees)
+                angle += self.turn_radians
+                first = step * np.array([math.cos(angle), math.sin(angle)])
+                turned = True
+        options = [first]
+        if turned:
+            options.append(straight)
+        target = self._target(here, goal[k], float(rad[k]), pos, k, obstacles)
+        delta = target - here
+        span = math.hypot(float(delta[0]), float(delta[1]))
+        if span > _AT_GOAL:
+            unit = delta / span
+            options.append(unit * min(step, span))
+            base = math.atan2(float(unit[1]), float(unit[0]))
+            for angle in self.fallback_angles:
+                for side in (1.0, -1.0):
+                    a = base + side * math.radians(angle)
+                    options.append(step * np.array([math.cos(a), math.sin(a)]))
+        return np.array(options, dtype=float)
+
+    def _target(
+        self,
+        here: np.ndarray,
+        goal: np.ndarray,
+        radius: float,
+        pos: np.ndarray,
+        k: int,
+        obstacles: np.ndarray,
+    ) -> np.ndarray:
+        """The goal, or the next corner of the shortest way around the static discs."""
+        if not self.geodesic or len(obstacles) == 0:
+            return goal
+        waypoint = geometry.waypoint_around_discs(
+            here,
+            goal,
+            obstacles[:, :2],
+            obstacles[:, 2] + radius + self.clearance,
+            resolution=max(radius / 2.0, 1.0),
+            tol=self.clearance,
+        )
+        return goal if waypoint is None else waypoint
+
+    def _free(
+        self,
+        k: int,
+        pos: np.ndarray,
+        rad: np.ndarray,
+        options: np.ndarray,
+        obstacles: np.ndarray,
+        moving: np.ndarray,
+    ) -> np.ndarray:
+        """For each option: does the mover's swept disc keep clear of every other disc?
+
+        The other agents hold still; obstacles are static; committed moves move.
+        """
+        others = np.delete(np.arange(len(pos)), k)
+        other_pos = np.concatenate((pos[others], obstacles[:, :2], moving[:, :2]))
+        other_step = np.concatenate((np.zeros((len(others) + len(obstacles), 2)), moving[:, 2:4]))
+        other_rad = np.concatenate((rad[others], obstacles[:, 2], moving[:, 4]))
+        if len(other_pos) == 0:
+            return np.ones(len(options), dtype=bool)
+        needed = other_rad + rad[k] + self.clearance
+        now = np.atleast_1d(
+            geometry.min_distance_during_motion(pos[k], np.zeros(2), other_pos, np.zeros(2))
+        )
+        # Discs already closer than the clearance may not come closer, but may move apart.
+        threshold = np.minimum(needed, now)
+        closest = geometry.min_distance_during_motion(
+            pos[k], options[:, None, :], other_pos[None, :, :], other_step[None, :, :]
+        )
+        return np.all(np.asarray(closest) >= threshold[None, :], axis=1)
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def _start_overlap(
+    request: RoutingRequest, pos: np.ndarray, rad: np.ndarray, obstacles: np.ndarray
+) -> str | None:
+    pairs = geometry.overlaps(pos, rad, tol=_OVERLAP_TOL)
+    if len(pairs):
+        i, j = (int(v) for v in pairs[0])
+        return f"robots {request.agents[i].id} and {request.agents[j].id} overlap at the start"
+    if len(obstacles):
+        gap = pos[:, None, :] - obstacles[None, :, :2]
+        distance = np.sqrt(np.einsum("ijk,ijk->ij", gap, gap))
+        hit = distance < rad[:, None] + obstacles[None, :, 2] - _OVERLAP_TOL
+        if hit.any():
+            i, j = (int(v) for v in np.argwhere(hit)[0])
+            return f"robot {request.agents[i].id} overlaps obstacle {j} at the start"
+    return None
+
+
+def _number(value: Any, name: str, owner: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise TypeError(f"{owner}: {name} must be a number, got {value!r}")
+    if not math.isfinite(float(value)):
+        raise ValueError(f"{owner}: {name} must be finite, got {value!r}")
+    return float(value)
+
+
+def _angles(value: Any, owner: str) -> tuple[float, ...]:
+    if isinstance(value, str | bytes) or not isinstance(value, tuple | list):
+        raise TypeError(f"{owner}: fallback_angles must be a sequence of degrees")
+    angles: list[float] = []
+    for item in value:
+        if isinstance(item, bool) or not isinstance(item, int | float):
+            raise TypeError(f"{owner}: fallback_angles must hold numbers, got {item!r}")
+        if not 0.0 < float(item) <= 180.0:
+            raise ValueError(f"{owner}: fallback angle {item!r} is not in (0, 180] degrees")
+        angles.append(float(item))
+    return tuple(angles)
