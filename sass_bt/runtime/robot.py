@@ -180,7 +180,18 @@ class NetworkRobot:
             task_rank=self.view["task_rank"],
             battery_resolution=sc.negotiation.battery_resolution,
             stall_patience=sc.negotiation.stall_patience,
+            joint=sc.negotiation.sort == "joint",
         )
+
+    @property
+    def routing_round(self) -> str:
+        """``broadcast`` (the authors' routing round) or ``local``."""
+        return self.scenario.negotiation.routing_round
+
+    @property
+    def formation_gap(self) -> float:
+        """Free robot radii kept between seated neighbours."""
+        return self.scenario.formation_gap
 
     @property
     def energy_policy(self) -> tuple[float, float]:

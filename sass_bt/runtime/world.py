@@ -183,6 +183,8 @@ class WorldNode:
             if not pending:
                 break
             expect = pending
+        if sim.broadcast_routing and sim._routing.any():
+            sim._charge_routing_round()
         w.execute(sim.commands)
         sim._record_formations(goal_before)
         if w.advance_tasks():
@@ -288,7 +290,8 @@ class WorldNode:
         for topic, idx, relays in plans:
             got = [reports.get(int(k), {}).get("topics", {}).get(topic) for k in idx.tolist()]
             rounds = np.array([g["rounds"] if g else 0 for g in got], dtype=np.int64)
-            w.charge_comm(idx, rounds)
+            if not topic.startswith(sim.medium.uncharged):
+                w.charge_comm(idx, rounds)
             st.exchanges += 1
             st.rounds += int(rounds.max()) if rounds.size else 0
             st.messages += sum(int(g["messages"]) for g in got if g)
