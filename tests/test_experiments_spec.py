@@ -46,13 +46,14 @@ def write(tmp_path: Path, text: str, name: str = "exp.yaml") -> Path:
 @pytest.mark.parametrize(
     ("name", "experiments", "trials", "unique"),
     [
-        ("static", 1, 50, 50),
-        ("scale", 1, 40, 40),
-        ("laws", 1, 50, 50),
+        # static, laws and scale: the faithful cells and the improved planner's beside them
+        ("static", 1, 100, 100),
+        ("scale", 1, 80, 80),
+        ("laws", 1, 100, 100),
         ("task-order", 1, 60, 60),
         ("dynamic", 1, 90, 90),
         # task order 123 is the static case's own order: those 20 trials are run once
-        ("paper", 5, 290, 270),
+        ("paper", 5, 430, 410),
     ],
 )
 def test_paper_experiment_files_load(name: str, experiments: int, trials: int, unique: int) -> None:
