@@ -79,6 +79,9 @@ SCENARIO: dict[str, Field] = {
     "world.dt": _num(
         0.1, "seconds one tick stands for (the run summary gives the time)", positive=True
     ),
+    "world.formation_gap": _num(
+        3.0, "least gap between neighbours on a formation circle (px); wider only where needed"
+    ),
     "robots": Field(dict, None, "the fleet"),
     "robots.count": _num(None, "number of robots", lo=1, hi=limits.MAX_ROBOTS, integer=True),
     "robots.positions": Field(list, None, "one [x, y] per robot"),
@@ -90,6 +93,7 @@ SCENARIO: dict[str, Field] = {
     ),
     "robots.battery.mean": _num(90.0, "mean of the normal draw (%)", hi=100.0),
     "robots.battery.std": _num(10.0, "std of the normal draw (%)", hi=100.0),
+    "robots.battery.min": _num(1.0, "floor of the normal draw (%)", hi=100.0, positive=True),
     "robots.battery.value": _num(100.0, "every battery (%)", hi=100.0, positive=True),
     "robots.radius": _num(10.0, "robot disc radius (px)", hi=limits.MAX_CANVAS, positive=True),
     "robots.step": _num(
@@ -114,6 +118,7 @@ SCENARIO: dict[str, Field] = {
     "energy.move": _num(0.1, "% per tick moving a full step", hi=100.0),
     "energy.idle": _num(0.04, "% per tick standing", hi=100.0),
     "energy.comm_round": _num(0.01, "% per communication round", hi=100.0),
+    "energy.performing": _num(0.0, "% per tick seated performing a task", hi=100.0),
     "energy.critical": _num(0.0, "at or below: stop working, recharge (%)", hi=100.0),
     "energy.resume": _num(90.0, "back to work at this battery (%)", hi=100.0),
     "energy.charge_rate": _num(0.5, "% per tick at a charger", hi=100.0),
@@ -128,6 +133,18 @@ SCENARIO: dict[str, Field] = {
     "negotiation.rounds_per_tick": _num(16, "deliberation rounds per tick", lo=2, integer=True),
     "negotiation.stall_patience": _num(
         20, "ticks without progress before replanning", integer=True
+    ),
+    "negotiation.sort": Field(
+        str,
+        "stepwise",
+        "joint: the law is one sort key; stepwise: a key per conflict",
+        choices=("stepwise", "joint"),
+    ),
+    "negotiation.routing_round": Field(
+        str,
+        "local",
+        "broadcast: the authors' routing round for every robot with a goal",
+        choices=("local", "broadcast"),
     ),
     "failures": Field(list, [], "[{robot: id, tick: N}]"),
     "failures.robot": _num(None, "robot id (1-based)", lo=1, integer=True),

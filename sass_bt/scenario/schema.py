@@ -27,6 +27,8 @@ class EnergyCosts:
     move: float = _F["energy.move"].default
     idle: float = _F["energy.idle"].default
     comm_round: float = _F["energy.comm_round"].default
+    performing: float = _F["energy.performing"].default
+    """Per tick seated on the formation vertex of a task (the authors' robots paid nothing)."""
     critical: float = _F["energy.critical"].default
     """At or below this battery the basic need is unmet: stop taking tasks, recharge."""
     resume: float = _F["energy.resume"].default
@@ -51,11 +53,22 @@ class CommSettings:
     """Ticks of missed heartbeats after which the others notice a robot is gone."""
 
 
+SORTS = _F["negotiation.sort"].choices
+ROUTING_ROUNDS = _F["negotiation.routing_round"].choices
+
+
 @dataclasses.dataclass(frozen=True)
 class NegotiationSettings:
     battery_resolution: float = _F["negotiation.battery_resolution"].default
     rounds_per_tick: int = _F["negotiation.rounds_per_tick"].default
     stall_patience: int = _F["negotiation.stall_patience"].default
+    sort: str = _F["negotiation.sort"].default
+    """``joint``: the law is one sort key (the authors' code); ``stepwise``: one more key per
+    conflict (Alg. 2 read literally)."""
+    routing_round: str = _F["negotiation.routing_round"].default
+    """``broadcast``: every robot with a goal takes part in every routing round as in the
+    authors' loop (rectangle conflict sets, exchanges charged per round); ``local``: only
+    routing robots within collision reach exchange proposals."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -101,6 +114,8 @@ class Scenario:
     dt: float = 0.1
     failures: tuple[Failure, ...] = ()
     chargers: tuple[Charger, ...] = ()
+    formation_gap: float = _F["world.formation_gap"].default
+    """Free robot radii kept between seated neighbours: circles are widened to keep it."""
 
     @property
     def n_robots(self) -> int:
@@ -273,6 +288,7 @@ def build_scenario(
     width = r.field(world, ("world",), "width")
     height = r.field(world, ("world",), "height")
     dt = r.field(world, ("world",), "dt")
+    formation_gap = r.field(world, ("world",), "formation_gap")
 
     rng = np.random.default_rng(seed_value)
     robots = r.mapping(top.get("robots"), ("robots",))
@@ -342,6 +358,7 @@ def build_scenario(
         width=width,
         height=height,
         dt=dt,
+        formation_gap=formation_gap,
         failures=failures,
         chargers=chargers,
     )
@@ -525,15 +542,16 @@ def _batteries(r: _Reader, spec: Any, n: int, rng: np.random.Generator) -> np.nd
                     "batteries are percentages above 0 and at most 100",
                 )
     else:
-        m = r.mapping(spec, where, {"distribution", "mean", "std", "value"})
+        m = r.mapping(spec, where, {"distribution", "mean", "std", "value", "min"})
         dist = r.field(m, where, "distribution")
         if dist == "constant":
             vals = np.full(n, r.field(m, where, "value"))
         else:
             mean = r.field(m, where, "mean")
             std = r.field(m, where, "std")
+            floor = r.field(m, where, "min")
             vals = rng.normal(mean, std, n)
-            vals = np.clip(vals, 1.0, 100.0)
+            vals = np.clip(vals, floor, 100.0)
     return vals.astype(float)
 
 
