@@ -398,6 +398,8 @@ def _metrics(f: _File, spec: Any) -> tuple[str, ...]:
     if not isinstance(spec, list) or not spec:
         raise f.fail(("metrics",), "expected a non-empty list of metric names", "or write 'all'")
     for i, m in enumerate(spec):
+        if not isinstance(m, str):
+            raise f.fail(("metrics", i), "expected a metric name", "write e.g. energy.total")
         if m not in METRICS:
             raise f.fail(("metrics", i), f"unknown metric '{m}'", did_you_mean(str(m), METRICS))
         if spec.index(m) != i:
