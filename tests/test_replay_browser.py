@@ -120,7 +120,7 @@ def test_slider_moves_robots_to_the_traced_positions(
     ticks = pg.evaluate("window.replayState.ticks")
     assert ticks == run.ticks.tolist()  # a small run keeps every tick
     seen = []
-    for frame in (120, 300):
+    for frame in (len(ticks) // 4, (3 * len(ticks)) // 5):
         _slide_to(pg, frame)
         assert pg.evaluate("window.replayState.tick") == ticks[frame]
         robots = pg.evaluate("window.replayState.robots")
@@ -132,9 +132,9 @@ def test_slider_moves_robots_to_the_traced_positions(
     assert not np.allclose(seen[0], seen[1])
     # One tick on with the keyboard, then play for a moment.
     pg.keyboard.press("ArrowRight")
-    assert pg.evaluate("window.replayState.tick") == ticks[301]
+    assert pg.evaluate("window.replayState.tick") == ticks[frame + 1]
     pg.click("#play")
-    pg.wait_for_function("window.replayState.tick > 310", timeout=10_000)
+    pg.wait_for_function(f"window.replayState.tick > {ticks[frame + 1]}", timeout=10_000)
     pg.click("#play")
     assert problems == []
 
@@ -168,7 +168,7 @@ def test_screenshots_at_two_ticks_differ(page: tuple[Any, list[str]]) -> None:
     pg, _ = page
     _slide_to(pg, 60)
     first = pg.locator("#world").screenshot()
-    _slide_to(pg, 400)
+    _slide_to(pg, 160)
     second = pg.locator("#world").screenshot()
     _slide_to(pg, 60)
     again = pg.locator("#world").screenshot()

@@ -46,7 +46,7 @@ def test_trajectories_legend_axes_and_time_marks(result: Any) -> None:
     legend = ax.get_legend()
     labels = [t.get_text() for t in legend.get_texts()]
     step = splot.marker_step(len(result.trace.ticks))
-    assert labels[:3] == ["start", "end", f"every {step} ticks ({step * 0.1:g} s)"]
+    assert labels[:3] == ["start", "end", f"every {step} ticks ({step * result.scenario.dt:g} s)"]
     groups = splot.task_groups(np.array(result.trace.tasks))
     for t in result.scenario.tasks:
         assert f"T{t.id} group ({int(np.sum(groups == t.id))})" in labels

@@ -47,7 +47,7 @@ def test_payload_series_are_per_tick_and_sum_to_the_totals(run_dir: Path) -> Non
     spent = dict(zip(p["energy"]["categories"], p["energy"]["spent"], strict=True))
     assert sum(spent["move"]) == pytest.approx(res["energy"]["moving"], abs=1e-4)
     assert len(spent["move"]) == len(run.ticks)
-    assert sum(map(sum, p["conflicts"]["counts"])) == sum(
+    assert sum(map(sum, (p["conflicts"] or {}).get("counts") or [])) == sum(
         res["conflicts"][k] for k in ("selection", "formation", "routing")
     )
     assert p["energy"]["labels"][:3] == ["moving", "idle", "communication"]
