@@ -223,3 +223,19 @@ def test_dynamic_tasks_are_released_by_time_whatever_the_earlier_tasks() -> None
     assert t2.released_at == 75 and t3.released_at is None
     assert t1.status is not TaskStatus.DONE  # T2 did not wait for T1
     assert sim.epoch_reasons[-1] == (75, "task released")
+
+
+def test_experiment_tables_keep_the_routing_rule_counts() -> None:
+    from sass_bt.experiments.metrics import measure
+
+    summary = sim_of("static").run().summary
+    names = ("routing_waits", "routing_passes", "routing_fallbacks", "comm.routing_exchanges")
+    kept = measure(summary, names)
+    assert kept == {
+        "routing_waits": summary["routing_waits"],
+        "routing_passes": summary["routing_passes"],
+        "routing_fallbacks": summary["routing_fallbacks"],
+        "comm.routing_exchanges": summary["comm"]["routing_exchanges"],
+    }
+    assert kept["comm.routing_exchanges"] >= 3 * 20  # every robot, every routing round
+    assert kept["routing_fallbacks"] > 0  # the static seed-1 run needs the fallback rule
