@@ -557,7 +557,7 @@ def _cells(
 ) -> tuple[tuple[Cell, ...], tuple[str, ...]]:
     cells: list[Cell] = []
     used: list[str] = []
-    seen: dict[str, tuple[int, str]] = {}
+    seen: dict[tuple[str, ...], tuple[int, str]] = {}
     labels: dict[str, int] = {}
     for grid in grids:
         where: Where = ("sweep", grid.index) if len(grids) > 1 else ("sweep",)
@@ -565,7 +565,9 @@ def _cells(
         for axes in _combinations(grid.values):
             label = _label(f, where, grid.label, axes)
             data, path, ids = _cell_scenario(f, where, base, axes, overrides, seeds, label)
-            key = ids[seeds[0]]
+            # The same simulation on every seed: two cells may agree on one seed (a battery
+            # floor no draw of that seed reaches) and differ on the others.
+            key = tuple(ids[s] for s in seeds)
             if key in seen:
                 raise f.fail(
                     where,
