@@ -195,7 +195,7 @@ def test_routing_exchanges_are_counted_and_charged_per_round() -> None:
     while sim.world.tick < 2000 and not sim.world.mission_done():
         before = len(charged)
         sim.step()
-        if sim._routing.any():
+        if sim.routing.any():
             routing_ticks += 1
             rounds = [r for _, rs in charged[before:] for r in rs]
             assert rounds and all(r in (3, 8) for r in rounds[-5:])

@@ -62,7 +62,7 @@ class Medium:
             ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
             adj = unit_disk_graph(w.position[idx], ranges)
             if reach is None:
-                idx, adj, relays = self._with_relays(idx, adj)
+                idx, adj, relays = self.with_relays(idx, adj)
             else:
                 relays = np.zeros(len(idx), dtype=bool)
             res = dcm(
@@ -108,7 +108,7 @@ class Medium:
         self._posts.clear()
         return delivered
 
-    def _with_relays(self, idx: np.ndarray, adj: Any) -> tuple[np.ndarray, Any, np.ndarray]:
+    def with_relays(self, idx: np.ndarray, adj: Any) -> tuple[np.ndarray, Any, np.ndarray]:
         """Let robots outside an exchange relay it when its participants cannot hear each
         other directly (a group spread over a multi-hop network)."""
         w = self.world

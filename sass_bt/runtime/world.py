@@ -145,19 +145,20 @@ class WorldNode:
     # ---------------------------------------------------------------- one tick
 
     def step(self) -> None:
-        sim, w = self.sim, self.sim.world
-        sim.metrics.new_tick(w.tick)
+        """The simulator's tick (:meth:`Simulation.step`), its deliberation done remotely."""
+        sim = self.sim
         self._admit()
-        released = w.release_tasks()
-        w.apply_failures()
-        if released:
-            sim.bump_epoch("task released")
-        sim._notice_losses()
-        sim._notice_rejoins()
-        sim.commands[:] = 0.0
-        sim._routing[:] = False
-        sim._update_clearance()
-        goal_before = w.goal.copy()
+        sim.perceive()
+        self.deliberate()
+        sim.charge_routing_round()
+        sim.execute()
+        w = sim.world
+        sim.record([self.stage[k] if w.alive[k] else "dead" for k in range(w.n)])
+
+    def deliberate(self) -> None:
+        """Rounds of: publish the snapshot, collect every robot's command message, apply
+        it, run the exchanges the robots posted; until no robot has more to do."""
+        sim, w = self.sim, self.sim.world
         expect = np.flatnonzero(w.alive).tolist()
         pending: list[int] = []
         for rnd in range(self.scenario.negotiation.rounds_per_tick):
@@ -181,7 +182,7 @@ class WorldNode:
             # A robot that offered a route this tick is no static obstacle to the others.
             for k in ticked:
                 if replies[k]["act"].get("routing"):
-                    sim._routing[k] = True
+                    sim.routing[k] = True
             delivered = self._exchange(rnd, posts) if posts else set()
             self.latencies.append(time.perf_counter() - started)
             again = {k for k in ticked if replies[k]["act"].get("wants_round")}
@@ -189,14 +190,6 @@ class WorldNode:
             if not pending:
                 break
             expect = pending
-        if sim.broadcast_routing and sim._routing.any():
-            sim._charge_routing_round()
-        w.execute(sim.commands)
-        sim._record_formations(goal_before)
-        if w.advance_tasks():
-            sim._refresh_tasks()
-        sim.trace.record(w, [self.stage[k] if w.alive[k] else "dead" for k in range(w.n)])
-        w.tick += 1
 
     def _publish_tick(self, rnd: int, pending: list[int]) -> None:
         sim, w = self.sim, self.sim.world
@@ -205,12 +198,12 @@ class WorldNode:
             "battery": w.battery,
             "alive": w.alive,
             "stalled": w.stalled,
-            "gap": sim._gap,
-            "away": sim._away,
+            "gap": sim.gap,
+            "away": sim.away,
             "tasks": sim.task_infos(),
             "task_rank": sim.task_rank,
             "wrecks": [k + 1 for k in sorted(sim.noticed)],
-            "routing": (np.flatnonzero(sim._routing) + 1).tolist(),
+            "routing": (np.flatnonzero(sim.routing) + 1).tolist(),
             "pending": [k + 1 for k in pending],
         }
         self.bus.publish(
@@ -261,7 +254,7 @@ class WorldNode:
             ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
             adj = unit_disk_graph(w.position[idx], ranges)
             if reach is None:
-                idx, adj, relays = sim.medium._with_relays(idx, adj)
+                idx, adj, relays = sim.medium.with_relays(idx, adj)
             else:
                 relays = np.zeros(len(idx), dtype=bool)
             adj = as_adjacency(adj)

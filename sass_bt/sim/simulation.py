@@ -107,9 +107,12 @@ class Simulation:
         self.plan_of: dict[int, int] = {}
         self._components = 1 << 30
 
-        self._gap = np.full(n, np.inf)
-        self._away = np.zeros((n, 2))
-        self._routing = np.zeros(n, dtype=bool)
+        # Each robot's clearance to its nearest disc and the unit vector away from it.
+        self.gap = np.full(n, np.inf)
+        self.away = np.zeros((n, 2))
+        # Robots that offered a route this tick (no static obstacle to the others).
+        self.routing = np.zeros(n, dtype=bool)
+        self._goal_before = self.world.goal.copy()
         self.formation_records: list[tuple[int, int, float, float]] = []
         self.formations: list[dict[str, Any]] = []
         self.trace = Trace(n)
@@ -181,7 +184,7 @@ class Simulation:
         return hit
 
     def clearance(self, k: int) -> tuple[float, np.ndarray]:
-        return float(self._gap[k]), self._away[k]
+        return float(self.gap[k]), self.away[k]
 
     def static_near(
         self, points: tuple[tuple[float, float], ...], reach: float, exclude: int = -1
@@ -193,7 +196,7 @@ class Simulation:
         # The discs within reach of any point, ascending, without an N-length mask.
         hits = self._kdtree.query_ball_point(pts, reach)
         near = np.unique(np.concatenate([np.asarray(h, dtype=np.intp) for h in hits]))
-        near = near[~self._routing[near] | ~w.alive[near]]
+        near = near[~self.routing[near] | ~w.alive[near]]
         if exclude >= 0:
             near = near[near != exclude]
         if near.size == 0:
@@ -204,22 +207,33 @@ class Simulation:
     def _update_clearance(self) -> None:
         w = self.world
         alive = np.flatnonzero(w.alive)
-        self._gap[:] = np.inf
-        self._away[:] = 0.0
+        self.gap[:] = np.inf
+        self.away[:] = 0.0
         if len(alive) < 2:
             return
         pos = w.position[alive]
         dist, idx = cKDTree(pos).query(pos, k=2)
         j = alive[idx[:, 1]]
         gap = dist[:, 1] - (w.radius[alive] + w.radius[j])
-        self._gap[alive] = gap
+        self.gap[alive] = gap
         vec = w.position[alive] - w.position[j]
         norm = np.maximum(np.linalg.norm(vec, axis=1), 1e-12)
-        self._away[alive] = vec / norm[:, None]
+        self.away[alive] = vec / norm[:, None]
 
     # ------------------------------------------------------------------ the loop
 
     def step(self) -> None:
+        """One tick, phase by phase; the runtime's world calls the same phases around its
+        remote deliberation (``sass_bt.runtime.world``)."""
+        self.perceive()
+        self.deliberate()
+        self.charge_routing_round()
+        self.execute()
+        self.record(self.stages())
+
+    def perceive(self) -> None:
+        """Open a tick: release tasks and failures, notice losses and re-joins, clear the
+        commands and the routing marks, and measure every robot's clearance."""
         w = self.world
         self.metrics.new_tick(w.tick)
         self._cache.clear()
@@ -230,40 +244,54 @@ class Simulation:
         self._notice_losses()
         self._notice_rejoins()
         self.commands[:] = 0.0
-        self._routing[:] = False
+        self.routing[:] = False
         self._update_clearance()
         self._kdtree = None
-        goal_before = w.goal.copy()
+        self._goal_before = w.goal.copy()
+
+    def deliberate(self) -> None:
+        """Tick the trees of the awake robots, then run the radio's exchanges between
+        rounds, until no robot received a delivery or asked for another round."""
+        w = self.world
         pending = [k for k in np.flatnonzero(w.alive).tolist() if self._awake(k)]
-        rounds = self.scenario.negotiation.rounds_per_tick
-        storage = self._storage
-        for _ in range(rounds):
-            for k in pending:
-                io = self.robots[k]
-                io.wants_round = False
-                io.asleep = False
-                self.behaviour_trees[k].tick()
-            # A robot that offered a route this tick is no static obstacle to the others.
-            for k in pending:
-                if storage.get(self._routing_key[k]) == w.tick:
-                    self._routing[k] = True
+        for _ in range(self.scenario.negotiation.rounds_per_tick):
+            self.tick_trees(pending)
             delivered = self.medium.exchange()
             again = {k for k in pending if self.robots[k].wants_round}
             pending = sorted(k for k in delivered | again if w.alive[k])
             if not pending:
                 break
         self.medium.end_tick()
-        if self.broadcast_routing and self._routing.any():
-            self._charge_routing_round()
+
+    def tick_trees(self, robots: list[int]) -> None:
+        """One deliberation round of the trees of robot indices ``robots``."""
+        storage, tick = self._storage, self.world.tick
+        for k in robots:
+            io = self.robots[k]
+            io.wants_round = False
+            io.asleep = False
+            self.behaviour_trees[k].tick()
+        # A robot that offered a route this tick is no static obstacle to the others.
+        for k in robots:
+            if storage.get(self._routing_key[k]) == tick:
+                self.routing[k] = True
+
+    def execute(self) -> None:
+        """Apply the commanded steps (behind the world's guard), record the formations
+        that formed and advance the tasks' timers."""
+        w = self.world
         w.execute(self.commands)
-        self._record_formations(goal_before)
+        self._record_formations(self._goal_before)
         if w.advance_tasks():
             # Its group stands by; the others carry on. Only a release or a loss reselects.
             self._refresh_tasks()
+
+    def record(self, stages: list[str]) -> None:
+        """Close the tick: tell the observers, record the trace row, advance the clock."""
         for observe in self.observers:
             observe(self)
-        self.trace.record(w, self.stages())
-        w.tick += 1
+        self.trace.record(self.world, stages)
+        self.world.tick += 1
 
     def stages(self) -> list[str]:
         """What each robot is doing, as its tree last said through its ``activity`` port."""
@@ -272,16 +300,21 @@ class Simulation:
             storage.get(self._activity[k], "idle") if w.alive[k] else "dead" for k in range(w.n)
         ]
 
-    def _charge_routing_round(self) -> None:
-        """The authors' routing round, charged per exchange: every robot with a goal or a
+    def charge_routing_round(self) -> None:
+        """Under ``negotiation.routing_round: broadcast``, charge the authors' routing round
+        of this tick (nothing otherwise).
+
+        The authors' routing round, charged per exchange: every robot with a goal or a
         seat (routing or seated) broadcasts its coordinates, its step rectangle and its
         conflict set (3 exchanges); members of a conflict set then exchange task ids,
         batteries, queues, agreement and the deadlock flag (5 more). Each exchange costs a
         participant one ``comm_round``."""
+        if not (self.broadcast_routing and self.routing.any()):
+            return
         w = self.world
         has_goal = ~np.isnan(w.goal[:, 0])
-        idx = np.flatnonzero(w.alive & (has_goal | w.seated | self._routing))
-        routing = self._routing[idx]
+        idx = np.flatnonzero(w.alive & (has_goal | w.seated | self.routing))
+        routing = self.routing[idx]
         steps = np.zeros((len(idx), 2))
         if routing.any():
             moving = idx[routing]
@@ -350,7 +383,7 @@ class Simulation:
         if (
             io.slept_epoch != self.epoch
             or w.battery[k] <= self._storage.get(self._critical_key[k], 0.0)
-            or self._gap[k] < 0.0
+            or self.gap[k] < 0.0
         ):
             io.asleep = False
             return True
