@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import SassError, TreeError
-from ..trees import catalogue, loader, model, recorder, render, writer, xml
+from ..trees import catalogue, cpp, loader, model, recorder, render, writer, xml
 
 _SUFFIX_FORMATS = {
     ".txt": "ascii",
@@ -32,11 +32,18 @@ def register(subparsers: Any) -> None:
     add_allow_import(v)
     v.set_defaults(func=cmd_validate)
 
-    e = sub.add_parser("export", help="write a tree file as BehaviorTree.CPP XML (Groot2)")
+    e = sub.add_parser(
+        "export", help="write a tree file as BehaviorTree.CPP XML (Groot2), YAML or a C++ header"
+    )
     e.add_argument("file", metavar="FILE")
     fmt = e.add_mutually_exclusive_group(required=True)
     fmt.add_argument("--xml", action="store_true", help="BehaviorTree.CPP XML, format 4")
     fmt.add_argument("--yaml", action="store_true", help="the YAML tree format, normalised")
+    fmt.add_argument(
+        "--cpp-header",
+        action="store_true",
+        help="C++ declarations (providedPorts) of the node types the XML names, for BT.CPP",
+    )
     e.add_argument(
         "--dialect",
         choices=xml.DIALECTS,
@@ -127,7 +134,12 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 def cmd_export(args: argparse.Namespace) -> int:
     doc = load_any(args.file)
-    text = writer.dump_yaml(doc) if args.yaml else xml.export_xml(doc, dialect=args.dialect)
+    if args.cpp_header:
+        text = cpp.cpp_header(doc)
+    elif args.yaml:
+        text = writer.dump_yaml(doc)
+    else:
+        text = xml.export_xml(doc, dialect=args.dialect)
     _emit(text, args.output)
     return 0
 

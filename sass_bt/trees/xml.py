@@ -229,6 +229,15 @@ def _export_node(
         _export_node(child, elem, dialect, used, path)
 
 
+def custom_node_types(doc: TreeDocument, *, dialect: str = "btcpp") -> list[str]:
+    """The node types the exported XML names that BT.CPP does not have (its TreeNodesModel)."""
+    used: dict[str, None] = {}
+    scratch = ET.Element("root")
+    for tname in _tree_order(doc):
+        _export_node(doc.trees[tname], scratch, dialect, used, doc.path)
+    return sorted(used)
+
+
 def node_models(
     types: Iterable[str] | None = None,
     *,
