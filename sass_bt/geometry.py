@@ -64,11 +64,9 @@ def min_distance_during_motion(
     da, db = np.asarray(d_a, dtype=float), np.asarray(d_b, dtype=float)
     rx, ry = pa[..., 0] - pb[..., 0], pa[..., 1] - pb[..., 1]
     vx, vy = da[..., 0] - db[..., 0], da[..., 1] - db[..., 1]
-    if rx.shape != vx.shape:
-        rx, ry, vx, vy = np.broadcast_arrays(rx, ry, vx, vy)
     speed2 = vx * vx + vy * vy
-    approach = -(rx * vx + ry * vy)
-    t = np.divide(approach, speed2, out=np.zeros(np.shape(speed2)), where=speed2 > 0.0)
+    approach = -(rx * vx + ry * vy)  # already of the broadcast shape
+    t = np.divide(approach, speed2, out=np.zeros(approach.shape), where=speed2 > 0.0)
     np.clip(t, 0.0, 1.0, out=t)
     cx, cy = rx + t * vx, ry + t * vy
     distance = np.sqrt(cx * cx + cy * cy)

@@ -104,6 +104,10 @@ class Simulation:
         self.commands = np.zeros((n, 2))
         self.noticed: dict[int, int] = {}
         self._kdtree: cKDTree | None = None
+        self._near_tick = -1
+        self._near: dict[float, list[list[int]]] = {}
+        self._at_position: dict[tuple[float, ...], int] = {}
+        self._discs: list[tuple[float, float, float]] = []
         self.plan_of: dict[int, int] = {}
         self._components = 1 << 30
 
@@ -189,20 +193,51 @@ class Simulation:
     def static_near(
         self, points: tuple[tuple[float, float], ...], reach: float, exclude: int = -1
     ) -> tuple[tuple[float, float, float], ...]:
+        """The discs within ``reach`` of any point that are not routing, ascending by index.
+
+        Positions hold still within a tick, so each reach's neighbour lists are found once
+        per tick for the whole fleet (one k-d query); a point that is a robot's position
+        reads its row, any other point is queried alone.
+        """
+        rows = self._near_rows(reach)
+        at = self._at_position
+        found: set[int] = set()
+        for point in points:
+            k = at.get(tuple(point))
+            found.update(
+                rows[k] if k is not None else self._kdtree_now().query_ball_point(point, reach)
+            )
+        routing, alive, discs = self.routing, self.world.alive, self._discs
+        return tuple(
+            discs[j] for j in sorted(found) if j != exclude and (not routing[j] or not alive[j])
+        )
+
+    def _kdtree_now(self) -> cKDTree:
+        self._refresh_near()
+        assert self._kdtree is not None
+        return self._kdtree
+
+    def _refresh_near(self) -> None:
+        """A new tick, new positions: drop the neighbour lists of the last one."""
         w = self.world
-        if self._kdtree is None:
+        if self._near_tick != w.tick:
+            self._near_tick = w.tick
+            self._near.clear()
             self._kdtree = cKDTree(w.position)
-        pts = np.asarray(points, dtype=float).reshape(-1, 2)
-        # The discs within reach of any point, ascending, without an N-length mask.
-        hits = self._kdtree.query_ball_point(pts, reach)
-        near = np.unique(np.concatenate([np.asarray(h, dtype=np.intp) for h in hits]))
-        near = near[~self.routing[near] | ~w.alive[near]]
-        if exclude >= 0:
-            near = near[near != exclude]
-        if near.size == 0:
-            return ()
-        xy = w.position[near].tolist()
-        return tuple((x, y, r) for (x, y), r in zip(xy, w.radius[near].tolist(), strict=True))
+            xy = w.position.tolist()
+            self._at_position = {(x, y): k for k, (x, y) in enumerate(xy)}
+            self._discs = [(x, y, r) for (x, y), r in zip(xy, w.radius.tolist(), strict=True)]
+
+    def _near_rows(self, reach: float) -> list[list[int]]:
+        """Every robot's neighbours within ``reach`` (sorted), for this tick's positions."""
+        self._refresh_near()
+        w = self.world
+        rows = self._near.get(reach)
+        if rows is None:
+            assert self._kdtree is not None
+            found = self._kdtree.query_ball_point(w.position, reach, return_sorted=True)
+            rows = self._near[reach] = list(found)
+        return rows
 
     def _update_clearance(self) -> None:
         w = self.world
@@ -246,7 +281,6 @@ class Simulation:
         self.commands[:] = 0.0
         self.routing[:] = False
         self._update_clearance()
-        self._kdtree = None
         self._goal_before = w.goal.copy()
 
     def deliberate(self) -> None:

@@ -1,0 +1,79 @@
+"""The simulator's fleet-wide neighbour lists answer ``static_near`` as one query per call did."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sass_bt.scenario.schema import load_scenario
+from sass_bt.sim.simulation import Simulation
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _reference(sim: Simulation, points: tuple, reach: float, exclude: int) -> tuple:
+    """Every disc within ``reach`` of a point, not routing (or dead), ascending by index."""
+    w = sim.world
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    gap = np.hypot(*(w.position[None, :, :] - pts[:, None, :]).transpose(2, 0, 1))
+    near = np.flatnonzero(np.any(gap <= reach, axis=0))
+    keep = [int(j) for j in near if j != exclude and (not sim.routing[j] or not w.alive[j])]
+    return tuple(
+        (float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j])) for j in keep
+    )
+
+
+_SIM: list[Simulation] = []
+
+
+def _sim() -> Simulation:
+    if not _SIM:
+        sim = Simulation(load_scenario(ROOT / "scenarios" / "static.yaml"))
+        while sim.world.tick < 40:
+            sim.step()
+        _SIM.append(sim)
+    return _SIM[0]
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    robots=st.lists(st.integers(0, 19), max_size=6),
+    strays=st.lists(st.tuples(st.floats(0, 300), st.floats(0, 900)), max_size=3),
+    reach=st.sampled_from([0.0, 10.0, 41.0, 120.0, 2000.0]),
+    exclude=st.integers(-1, 19),
+    routing=st.lists(st.booleans(), min_size=20, max_size=20),
+    dead=st.integers(-1, 19),
+)
+def test_static_near_matches_a_direct_query(
+    robots: list[int],
+    strays: list[tuple[float, float]],
+    reach: float,
+    exclude: int,
+    routing: list[bool],
+    dead: int,
+) -> None:
+    sim = _sim()
+    w = sim.world
+    alive = w.alive.copy()
+    try:
+        sim.routing[:] = routing
+        if dead >= 0:
+            w.alive[dead] = False
+        points = tuple((float(w.position[k, 0]), float(w.position[k, 1])) for k in robots)
+        points += tuple(strays)
+        assert sim.static_near(points, reach, exclude) == _reference(sim, points, reach, exclude)
+    finally:
+        w.alive[:] = alive
+        sim.routing[:] = False
+
+
+def test_neighbour_lists_follow_the_robots_from_tick_to_tick() -> None:
+    sim = Simulation(load_scenario(ROOT / "scenarios" / "static.yaml"))
+    while sim.world.tick < 30:
+        sim.step()
+        w = sim.world
+        here = (float(w.position[3, 0]), float(w.position[3, 1]))
+        assert sim.static_near((here,), 41.0, 3) == _reference(sim, (here,), 41.0, 3)
