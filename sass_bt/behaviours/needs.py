@@ -19,8 +19,13 @@ from .ports import FastPortsMixin
 LEVELS = ("safety", "basic", "capability", "teaming", "upgrade")
 
 
-class NeedsPriority(FastPortsMixin, py_trees.composites.Composite):
-    """Tick the child of the lowest unmet need; stop the one it preempts."""
+class NeedsPriority(FastPortsMixin, py_trees.composites.Selector):
+    """Tick the child of the lowest unmet need; stop the one it preempts.
+
+    A priority selector without memory whose choice is the needs' state, not the children's
+    failures: its own ``tick`` and ``stop`` replace the Selector's, which it subclasses so
+    ``py_trees.display`` draws it as the composite it is.
+    """
 
     DESCRIPTION = "Priority composite over the needs hierarchy (one child per level)."
     INPUT_PORTS = {
@@ -37,6 +42,7 @@ class NeedsPriority(FastPortsMixin, py_trees.composites.Composite):
         children: list[py_trees.behaviour.Behaviour] | None = None,
         **kwargs: typing.Any,
     ) -> None:
+        kwargs.setdefault("memory", False)
         super().__init__(name=name, children=children, **kwargs)
         self._last_active = ""
 
