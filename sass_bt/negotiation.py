@@ -8,7 +8,11 @@ in use, robots holding the same data always agree.
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
+import io
 import operator
+import pickle
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
@@ -247,6 +251,81 @@ def agreement(own: object, received: Sequence[object]) -> int:
                     return len(received) - classes.count(mine)
         return len(received) - received.count(own)
     return sum(1 for item in received if item != own)
+
+
+def plan_digest(plan: object) -> int:
+    """A plan's identity that every process and run computes alike.
+
+    Python's ``hash`` is salted for ``str`` (``PYTHONHASHSEED``) and is an address for
+    ``None``, so robots in separate processes could not compare it. This is blake2b over
+    a canonical pickle of ``plan``: sets sorted, dataclasses as their name and fields,
+    numpy values as their bytes; equal plans digest equal in any process.
+    """
+    buf = io.BytesIO()
+    pickler = pickle.Pickler(buf, protocol=5)
+    pickler.fast = True  # no memo: equal content pickles alike however objects are shared
+    pickler.dump(_canonical(plan))
+    raw = hashlib.blake2b(buf.getvalue(), digest_size=8).digest()
+    return int.from_bytes(raw, "big", signed=True)
+
+
+_PLAIN = frozenset({int, float, bool, str, bytes, type(None)})
+_FIELDS: dict[type, tuple[str, ...]] = {}
+
+
+def _canonical(obj: object) -> object:
+    """``obj`` as nested tuples of plain values whose pickle does not depend on the process."""
+    t = type(obj)
+    if t in _PLAIN:
+        return obj
+    if t is tuple or t is list:
+        seq: Sequence[object] = obj  # type: ignore[assignment]
+        if seq and dataclasses.is_dataclass(seq[0]):
+            return _rows(seq)
+        return tuple(map(_canonical, seq))
+    if t is frozenset or t is set:
+        items = [_canonical(x) for x in obj]  # type: ignore[attr-defined]
+        return ("set", tuple(sorted(items, key=repr)))
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return (t.__name__, *(_canonical(getattr(obj, n)) for n in _field_names(t)))
+    if isinstance(obj, np.ndarray):
+        arr = np.ascontiguousarray(obj)
+        return ("ndarray", arr.dtype.str, arr.shape, arr.tobytes())
+    if isinstance(obj, np.generic):
+        return obj.item()
+    raise TypeError(f"no stable digest for a {t.__qualname__}")
+
+
+def _field_names(t: type) -> tuple[str, ...]:
+    names = _FIELDS.get(t)
+    if names is None:
+        names = _FIELDS[t] = tuple(f.name for f in dataclasses.fields(t))
+    return names
+
+
+def _rows(seq: Sequence[object]) -> object:
+    """A sequence of one dataclass (robot data, tasks) column by column: plain columns as
+    they are, the others value by value (a swarm's data is digested every tick)."""
+    t = type(seq[0])
+    if any(type(x) is not t for x in seq):
+        return tuple(map(_canonical, seq))
+    names = _field_names(t)
+    columns = []
+    for name in names:
+        column: tuple[Any, ...] = tuple(map(operator.attrgetter(name), seq))
+        kinds = set(map(type, column))
+        if kinds == {tuple} or kinds == {frozenset}:
+            inner = {type(v) for item in column for v in item}
+            if kinds == {frozenset} and inner <= _PLAIN:
+                # A set of at most one value needs no sort.
+                column = tuple(("set", tuple(v)) if len(v) < 2 else _canonical(v) for v in column)
+                kinds = inner
+            elif kinds == {tuple}:
+                kinds = inner
+        if not kinds <= _PLAIN:
+            column = tuple(map(_canonical, column))
+        columns.append(column)
+    return ("rows", t.__name__, names, tuple(columns))
 
 
 _BY_ID: dict[int, tuple[object, int]] = {}

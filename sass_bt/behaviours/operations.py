@@ -8,7 +8,7 @@ import numpy as np
 from py_trees.ports import PortInformation as Port
 
 from .. import geometry
-from ..negotiation import rectangle_conflict_sets, sort_queue
+from ..negotiation import plan_digest, rectangle_conflict_sets, sort_queue
 from ..planning.api import (
     FormationPlan,
     FormationRequest,
@@ -41,7 +41,7 @@ def _shared_ranking(
     """
 
     def compute() -> tuple[tuple[RobotInfo, ...], tuple[int, ...], int, object]:
-        digest = hash(ranked) if tasks is None else hash((ranked, tasks))
+        digest = plan_digest(ranked if tasks is None else (ranked, tasks))
         return ranked, _ids(ranked), digest, tasks
 
     key = ("ranking", tuple(map(id, ranked)), id(tasks))

@@ -83,12 +83,7 @@ def cmd_world(args: argparse.Namespace) -> int:
 
 
 def cmd_robot(args: argparse.Namespace) -> int:
-    import sys
-
-    from ..runtime.launcher import reexec_with_stable_hashes
     from ..runtime.robot import RobotNode
-
-    reexec_with_stable_hashes([sys.executable, "-m", "sass_bt.cli", *sys.argv[1:]])
 
     _logging(args)
     scenario = _load(args)

@@ -23,34 +23,6 @@ from ..scenario.schema import Scenario
 from ..sim.simulation import RunResult
 from .world import WorldNode
 
-HASH_SEED = "0"
-"""Trees hash plans to compare them: every process of a run salts ``hash`` alike."""
-
-_ADDR_NO_RANDOMIZE = 0x0040000
-
-
-def reexec_with_stable_hashes(argv: Sequence[str]) -> None:
-    """Re-start this process, unless done already, so that ``hash`` agrees between robots.
-
-    Trees compare plans by their ``hash`` (operations.py), and in Python 3.11 ``hash`` is
-    salted for ``str`` (``PYTHONHASHSEED``) and is the address of ``None``. With the seed
-    fixed and address randomisation off (``setarch -R``), every robot process of one
-    Python build hashes alike. Where the kernel refuses, the process runs on as it is.
-    """
-    if os.environ.get("SASS_STABLE_HASH") == "1" or not sys.platform.startswith("linux"):
-        return
-    import ctypes
-
-    try:
-        libc = ctypes.CDLL(None, use_errno=True)
-        current = libc.personality(0xFFFFFFFF)
-        if current < 0 or libc.personality(current | _ADDR_NO_RANDOMIZE) < 0:
-            return
-    except (OSError, AttributeError):
-        return
-    env = dict(os.environ, PYTHONHASHSEED=HASH_SEED, SASS_STABLE_HASH="1")
-    os.execve(sys.executable, list(argv), env)
-
 
 def free_port() -> int:
     """A TCP port on 127.0.0.1 that nothing listens on right now."""

@@ -9,7 +9,6 @@ deliberation round. :class:`RobotNode` is the process's loop around it.
 
 from __future__ import annotations
 
-import hashlib
 import logging
 import os
 import queue
@@ -24,21 +23,15 @@ from scipy.spatial import cKDTree
 
 from ..behaviours.ports import robot_key
 from ..behaviours.protocol import Delivery, Disc
-from ..negotiation import SortKey, law_keys
+from ..negotiation import SortKey, law_keys, plan_digest
 from ..planning import registry
 from ..planning.api import Point, RobotInfo, TaskInfo
 from ..scenario.schema import Scenario, resolve_path
 from ..trees import build_tree, load_tree_file
-from . import codec, keys
+from . import keys
 from .bus import LOOPBACK, Bus
 
 log = logging.getLogger("sass_bt.runtime")
-
-
-def plan_digest(plan: Hashable) -> int:
-    """A hash of a plan that is equal in every process (``hash`` of a str is salted)."""
-    raw = hashlib.blake2b(codec.dumps(plan), digest_size=8)
-    return int.from_bytes(raw.digest(), "big", signed=True)
 
 
 class NetworkRobot:

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..behaviours.protocol import Delivery
 from ..comm.radio import Medium
-from ..negotiation import SortKey, law_keys
+from ..negotiation import SortKey, law_keys, plan_digest
 from ..planning.api import Point, RobotInfo, TaskInfo
 from ..scenario.schema import Scenario
 from .metrics import Metrics
@@ -208,7 +208,7 @@ class RobotInterface:
 
     def adopt_plan(self, plan: Hashable) -> None:
         """Record which selection plan this robot acts on (to reconcile partitions)."""
-        self._sim.plan_of[self.index] = hash(plan)
+        self._sim.plan_of[self.index] = plan_digest(plan)
 
     def set_assignment(self, task: int, goal: Point | None) -> None:
         w = self._sim.world
