@@ -12,6 +12,7 @@ CPU cost of a routing tick, the fitted exponent, saved as ``benchmarks/scaling.p
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import resource
 import subprocess
@@ -27,6 +28,12 @@ MISSIONS = [
     ("R100+T5", "scenarios/bench/r100-t5.yaml"),
     ("R1000+T50", "scenarios/bench/r1000-t50.yaml"),
 ]
+VARIANTS = {
+    "paper": ("paper-stop-go", "broadcast"),
+    "detour": ("priority-stop-go", "local"),
+}
+"""Routing planner and routing round of each measured variant: the authors' stop-and-go
+with its broadcast routing round, and the detouring planner with local proposals."""
 SCALING = (20, 50, 100, 200, 500, 1000, 2000, 5000)
 RELEASE = 5
 """Tick at which the scaling scenarios release their tasks."""
@@ -67,13 +74,23 @@ def _count_tree_ticks(counter: dict[str, float]) -> Any:
     return restore
 
 
-def _mission(path: str, max_ticks: int | None = None) -> dict:
+def with_variant(scenario: Any, variant: str) -> Any:
+    """``scenario`` routed by one of :data:`VARIANTS` (everything else as the file says)."""
+    planner, rounds = VARIANTS[variant]
+    return dataclasses.replace(
+        scenario,
+        planners={**scenario.planners, "routing": planner},
+        negotiation=dataclasses.replace(scenario.negotiation, routing_round=rounds),
+    )
+
+
+def _mission(path: str, variant: str, max_ticks: int | None = None) -> dict:
     """Child process: run one scenario (or its first ``max_ticks``), time it, count ticks."""
     from sass_bt.scenario.schema import load_scenario
     from sass_bt.sim.simulation import Simulation
 
     c0, t0 = _cpu(), time.perf_counter()
-    sim = Simulation(load_scenario(ROOT / path))
+    sim = Simulation(with_variant(load_scenario(ROOT / path), variant))
     build_cpu = _cpu() - c0
     c1, t1 = _cpu(), time.perf_counter()
     if max_ticks is not None:
@@ -87,6 +104,7 @@ def _mission(path: str, max_ticks: int | None = None) -> dict:
     n = sim.world.n
     return {
         "robots": n,
+        "variant": variant,
         "status": s["status"],
         "ticks": s["ticks"],
         "build_cpu_s": build_cpu,
@@ -269,8 +287,8 @@ def _scaling_point(n: int, ticks: int) -> dict:
     }
 
 
-def plot_scaling(points: list[dict], out: Path) -> float:
-    """Log-log per-tick cost against N with its fitted power law; returns the exponent."""
+def scaling_figure(points: list[dict]) -> tuple[Any, float]:
+    """Log-log per-tick cost against N with its fitted power law, and the exponent."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -288,9 +306,39 @@ def plot_scaling(points: list[dict], out: Path) -> float:
     ax.set_title("sass-bt: cost of a routing tick")
     ax.legend()
     fig.tight_layout()
+    return fig, float(slope)
+
+
+def plot_scaling(points: list[dict], out: Path) -> float:
+    """Save :func:`scaling_figure` as a PNG; returns the fitted exponent."""
+    import matplotlib.pyplot as plt
+
+    fig, slope = scaling_figure(points)
     fig.savefig(out, dpi=100)
     plt.close(fig)
-    return float(slope)
+    return slope
+
+
+def scaling_curve(sizes: tuple[int, ...], ticks: int, out: Path | None = None) -> list[dict]:
+    """One point per fleet size, each measured in its own process; the PNG when ``out``."""
+    points = []
+    for n in sizes:
+        try:
+            points.append(_child(["--scale-child", str(n), "--scaling-ticks", str(ticks)]))
+        except RuntimeError as exc:
+            print(f"scaling N={n}: failed\n{exc}", file=sys.stderr)
+            continue
+        p = points[-1]
+        print(
+            f"N={n:>5}: build {p['build_cpu_s']:6.1f} s, release tick {p['release_tick_s']:7.2f} s,"
+            f" routing tick {p['routing_tick_s']:7.3f} s ({1e6 * p['routing_tick_s'] / n:.0f} us"
+            f" per robot), peak {p['peak_mb']:.0f} MB",
+            flush=True,
+        )
+    if out is not None and len(points) >= 2:
+        slope = plot_scaling(points, out)
+        print(f"scaling exponent of a routing tick: {slope:.2f} (figure {out})")
+    return points
 
 
 def render_benchmark() -> dict | None:
@@ -323,6 +371,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip R1000+T50 and N > 1000")
     ap.add_argument("--child", help=argparse.SUPPRESS)
+    ap.add_argument("--variant", default="detour", help=argparse.SUPPRESS)
     ap.add_argument("--scale-child", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--max-ticks", type=int, help=argparse.SUPPRESS)
     ap.add_argument(
@@ -331,11 +380,22 @@ def main() -> int:
         default=None,
         help="run only the first N ticks of R1000+T50 (default: the whole mission)",
     )
+    ap.add_argument(
+        "--paper-r1000-ticks",
+        type=int,
+        default=30,
+        help="ticks of R1000+T50 under the paper variant (its broadcast round is O(N^2))",
+    )
+    ap.add_argument(
+        "--variants",
+        default=",".join(VARIANTS),
+        help=f"comma-separated routing variants to measure (of {', '.join(VARIANTS)})",
+    )
     ap.add_argument("--scaling-ticks", type=int, default=5, help="routing ticks per N")
     ap.add_argument("--no-scaling", action="store_true", help="skip the scaling curve")
     args = ap.parse_args()
     if args.child:
-        print(json.dumps(_mission(args.child, args.max_ticks)))
+        print(json.dumps(_mission(args.child, args.variant, args.max_ticks)))
         return 0
     if args.scale_child:
         print(json.dumps(_scaling_point(args.scale_child, args.scaling_ticks)))
@@ -345,29 +405,31 @@ def main() -> int:
     floor_us = numpy_lower_bound()
     print(f"{time.strftime('%Y-%m-%d')}, Python {sys.version.split()[0]}")
     print(
-        "mission     robots  status     ticks  CPU s  wall s  fleet ticks/s  robot-ticks/s"
-        "  us/robot-tick  x bare tree  x numpy  peak MB"
+        "mission     variant robots  status     ticks  CPU s  wall s  fleet ticks/s"
+        "  robot-ticks/s  us/robot-tick  x bare tree  x numpy  peak MB"
     )
     for name, path in MISSIONS:
         if args.quick and name == "R1000+T50":
             continue
-        extra = (
-            ["--max-ticks", str(args.r1000_ticks)]
-            if name == "R1000+T50" and args.r1000_ticks
-            else []
-        )
-        try:
-            r = _child(["--child", path, *extra])
-        except RuntimeError as exc:
-            print(f"{name}: failed\n{exc}", file=sys.stderr)
-            continue
-        us = r["us_per_robot_tick"]
-        print(
-            f"{name:<11} {r['robots']:>6}  {r['status']:<10} {r['ticks']:>5}  "
-            f"{r['cpu_s']:>5.1f}  {r['wall_s']:>6.1f}  {r['fleet_ticks_per_s']:>13.1f}"
-            f"  {r['robot_ticks_per_s']:>13.0f}  {us:>13.0f}  {us / cmp['bare_us_per_tick']:>11.1f}"
-            f"  {us / floor_us:>7.0f}  {r['peak_mb']:>7.0f}"
-        )
+        for variant in args.variants.split(","):
+            cap = None
+            if name == "R1000+T50":
+                cap = args.paper_r1000_ticks if variant == "paper" else args.r1000_ticks
+            extra = ["--max-ticks", str(cap)] if cap else []
+            try:
+                r = _child(["--child", path, "--variant", variant, *extra])
+            except RuntimeError as exc:
+                print(f"{name} {variant}: failed\n{exc}", file=sys.stderr)
+                continue
+            us = r["us_per_robot_tick"]
+            print(
+                f"{name:<11} {variant:<7} {r['robots']:>6}  {r['status']:<10} {r['ticks']:>5}  "
+                f"{r['cpu_s']:>5.1f}  {r['wall_s']:>6.1f}  {r['fleet_ticks_per_s']:>13.1f}"
+                f"  {r['robot_ticks_per_s']:>13.0f}  {us:>13.0f}"
+                f"  {us / cmp['bare_us_per_tick']:>11.1f}  {us / floor_us:>7.0f}"
+                f"  {r['peak_mb']:>7.0f}",
+                flush=True,
+            )
     print(
         f"\none deliberation round of a robot's tree (R20+T3 routing, leaves' work included): "
         f"{cmp['ours_us_per_round']:.0f} us; bare stock py_trees tree of the same shape "
@@ -381,27 +443,8 @@ def main() -> int:
         print(f"render: {rb['nodes']}-node tree to SVG in {rb['svg_s']:.2f} s")
     if args.no_scaling:
         return 0
-    points = []
-    for n in SCALING:
-        if args.quick and n > 1000:
-            continue
-        try:
-            points.append(
-                _child(["--scale-child", str(n), "--scaling-ticks", str(args.scaling_ticks)])
-            )
-        except RuntimeError as exc:
-            print(f"scaling N={n}: failed\n{exc}", file=sys.stderr)
-            continue
-        p = points[-1]
-        print(
-            f"N={n:>5}: build {p['build_cpu_s']:6.1f} s, release tick {p['release_tick_s']:7.2f} s,"
-            f" routing tick {p['routing_tick_s']:7.3f} s, peak {p['peak_mb']:.0f} MB",
-            flush=True,
-        )
-    if len(points) >= 2:
-        out = ROOT / "benchmarks" / "scaling.png"
-        slope = plot_scaling(points, out)
-        print(f"scaling exponent of a routing tick: {slope:.2f} (figure {out.relative_to(ROOT)})")
+    sizes = tuple(n for n in SCALING if not (args.quick and n > 1000))
+    scaling_curve(sizes, args.scaling_ticks, ROOT / "benchmarks" / "scaling.png")
     return 0
 
 
