@@ -382,3 +382,44 @@ def waypoint_around_discs(
     if np.hypot(*(vertices[last] - a)) < 1e-9 and last + 1 < len(vertices):
         last += 1
     return vertices[last]
+
+
+# --------------------------------------------------------------------------- swept discs
+
+
+def step_is_clear(
+    position: ArrayLike,
+    step: ArrayLike,
+    radius: float,
+    *,
+    obstacles: ArrayLike = (),
+    positions: ArrayLike = (),
+    steps: ArrayLike = (),
+    radii: ArrayLike = (),
+    margin: float = 1e-6,
+) -> bool:
+    """True if a disc of ``radius`` moving from ``position`` by ``step`` keeps more than
+    ``margin`` clear of every static disc ``(x, y, r)`` in ``obstacles`` and of every disc
+    at ``positions`` moving by ``steps`` at the same time."""
+    p0 = np.asarray(position, dtype=float)
+    d0 = np.asarray(step, dtype=float)
+    obs = np.asarray(obstacles, dtype=float).reshape(-1, 3)
+    if len(obs):
+        gap = min_distance_during_motion(
+            np.broadcast_to(p0, (len(obs), 2)),
+            np.broadcast_to(d0, (len(obs), 2)),
+            obs[:, :2],
+            np.zeros((len(obs), 2)),
+        )
+        if np.any(np.asarray(gap) < obs[:, 2] + radius + margin):
+            return False
+    pos = np.asarray(positions, dtype=float).reshape(-1, 2)
+    if len(pos):
+        stp = np.asarray(steps, dtype=float).reshape(-1, 2)
+        rad = np.asarray(radii, dtype=float)
+        gap = min_distance_during_motion(
+            np.broadcast_to(p0, pos.shape), np.broadcast_to(d0, pos.shape), pos, stp
+        )
+        if np.any(np.asarray(gap) < rad + radius + margin):
+            return False
+    return True

@@ -17,8 +17,10 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
+from . import geometry
+from .comm.graph import groups
 from .planning.api import RobotInfo
 
 SortKey = Callable[[RobotInfo], Any]
@@ -409,7 +411,7 @@ def rectangle_conflict_sets(
     radii: NDArray[np.float64],
     moving: NDArray[np.bool_],
 ) -> list[NDArray[np.intp]]:
-    """The authors' conflict sets: Union-Find over intersecting step rectangles.
+    """The authors' conflict sets: the connected sets of intersecting step rectangles.
 
     Robots that do not route (``moving`` False: seated, standing) take part as the squares
     around their discs, so two routing robots that both touch one seated robot share a set,
@@ -417,8 +419,52 @@ def rectangle_conflict_sets(
     routing robot are returned, each sorted by index.
     """
     pairs = rectangle_pairs(positions, steps, radii)
-    from .geometry import conflict_sets
-
     sets = conflict_sets(len(positions), pairs)
     flags = np.asarray(moving, dtype=bool)
     return [s for s in sets if flags[s].any()]
+
+
+ROUTE_MARGIN = 1e-6
+"""Swept discs closer than the sum of their radii plus this are a potential collision."""
+
+
+def conflict_sets(n: int, pairs: ArrayLike) -> list[NDArray[np.intp]]:
+    """The connected sets of two or more of the conflict graph on ``0 … n−1``.
+
+    Each set is sorted and the list by smallest member, so every robot that merges the
+    same pairs agrees on the same sets (the authors' Union-Find, as graph components).
+    """
+    return groups(n, pairs, min_size=2)
+
+
+def routing_conflict_sets(
+    positions: NDArray[np.float64],
+    steps: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    deviating: NDArray[np.bool_],
+) -> list[NDArray[np.intp]]:
+    """Conflict sets of route proposals: every potential collision of the straight steps,
+    and each robot that will not take its straight step (``deviating``, or in a potential
+    collision) linked to every robot it could reach this tick.
+
+    Such a robot may move anywhere within one step, so robots whose moves can interact
+    always plan together and no plan rests on a neighbour's straight step that will not
+    happen. A deviating robot linked to no one is a set of its own.
+    """
+    n = len(positions)
+    flags = np.array(deviating, dtype=bool)
+    if n < 2:
+        pairs = np.zeros((0, 2), dtype=np.intp)
+    else:
+        pairs = geometry.potential_conflicts(positions, steps, radii, margin=ROUTE_MARGIN)
+    flags[pairs.ravel()] = True
+    if not flags.any():
+        return []
+    reach = 2.0 * float(np.max(radii)) + 2.0 * float(np.hypot(steps[:, 0], steps[:, 1]).max())
+    close = geometry.potential_conflicts(positions, np.zeros_like(positions), np.full(n, reach / 2))
+    close = close[flags[close[:, 0]] | flags[close[:, 1]]]
+    sets = conflict_sets(n, np.concatenate([pairs, close]))
+    grouped = np.zeros(n, dtype=bool)
+    for members in sets:
+        grouped[members] = True
+    return sets + [np.array([i], dtype=np.intp) for i in np.flatnonzero(flags & ~grouped).tolist()]

@@ -15,7 +15,8 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from sass_bt.behaviours import NeedsPriority, negotiate, operations, perception, reflexes
+from sass_bt import formation
+from sass_bt.behaviours import NeedsPriority, negotiate, perception, reflexes
 from sass_bt.behaviours.protocol import Delivery, RobotProtocol
 from sass_bt.negotiation import law_keys
 from sass_bt.planning import registry
@@ -404,7 +405,7 @@ def test_formation_negotiates_then_takes_a_vertex() -> None:
         assert (_tick(tree, robot), _posts(robot)) == (status, posted), f"tick {tick}"
     task, goal = robot.assignment
     assert task == 1 and goal == STORAGE["/r/goal"]
-    radius = operations.formation_radius(5.0, 2, 1.0)
+    radius = formation.formation_radius(5.0, 2, 1.0)
     assert np.hypot(goal[0] - 50.0, goal[1]) == pytest.approx(radius)
 
 

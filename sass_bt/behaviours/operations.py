@@ -7,8 +7,14 @@ from typing import Any
 import numpy as np
 from py_trees.ports import PortInformation as Port
 
-from .. import geometry
-from ..negotiation import plan_digest, rectangle_conflict_sets, sort_queue
+from .. import formation, geometry
+from ..negotiation import (
+    ROUTE_MARGIN,
+    plan_digest,
+    rectangle_conflict_sets,
+    routing_conflict_sets,
+    sort_queue,
+)
 from ..planning.api import (
     FormationPlan,
     FormationRequest,
@@ -147,53 +153,6 @@ class ExecuteSelection(SassBehaviour):
 # ---------------------------------------------------------------------------- formation
 
 
-def formation_radius(radius: float, n: int, robot_radius: float, gap: float = 3.0) -> float:
-    """The task's formation radius, widened when ``n`` discs would not fit on it.
-
-    Neighbouring vertices must be at least ``(2 + gap)`` robot radii (plus one unit) apart:
-    with the default gap a robot can still pass between two seated neighbours.
-    """
-    if n < 2:
-        return radius
-    spacing = (2.0 + gap) * robot_radius + 1.0
-    return max(radius, spacing / (2.0 * float(np.sin(np.pi / n))))
-
-
-def formation_vertices(
-    task: TaskInfo,
-    n: int,
-    robot_radius: float,
-    wrecks: tuple[tuple[float, float], ...] = (),
-    gap: float = 3.0,
-) -> np.ndarray:
-    """The group's polygon: first vertex North, clockwise, on the (widened) task circle.
-
-    A dead robot is a disc that never moves: if one stands on a vertex, the polygon is turned
-    (then widened) by the least amount that frees every vertex, so no robot waits for ever on a
-    slot it cannot take.
-    """
-    radius = formation_radius(task.radius, n, robot_radius, gap)
-    if not wrecks:
-        return geometry.polygon_vertices(task.center, radius, n)
-    dead = np.asarray(wrecks, dtype=float).reshape(-1, 2)
-    clear = 2.0 * robot_radius + 1.0
-    c = np.asarray(task.center, dtype=float)
-    spacing = 2.0 * np.pi / max(n, 1)
-    turns = [0.0]
-    for k in range(1, 9):
-        turns += [k * spacing / 16.0, -k * spacing / 16.0]
-    for grow in range(4):
-        r = radius + grow * 2.0 * clear
-        base = geometry.polygon_vertices(task.center, r, n) - c
-        for turn in turns:
-            cos, sin = np.cos(turn), np.sin(turn)
-            verts = c + base @ np.array([[cos, sin], [-sin, cos]])
-            gaps = np.linalg.norm(verts[:, None, :] - dead[None, :, :], axis=2)
-            if gaps.min() >= clear:
-                return verts
-    return geometry.polygon_vertices(task.center, radius, n)
-
-
 def _task(tasks: tuple[TaskInfo, ...], tid: int) -> TaskInfo | None:
     for t in tasks:
         if t.id == tid:
@@ -255,8 +214,9 @@ class ExecuteFormation(SassBehaviour):
             io.report("infeasible.formation", key="no task")
             io.command((0.0, 0.0))
             return S.RUNNING
-        verts = formation_vertices(
-            task,
+        verts = formation.formation_vertices(
+            task.center,
+            task.radius,
             len(ranked),
             max(r.radius for r in ranked),
             io.wrecks(),
@@ -404,13 +364,18 @@ class CommunicateRoute(SassBehaviour):
         self._set_output("routing", self.io.now())
 
 
+def _arrays(known: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Positions, steps and radii of route proposals ``(datum, position, step, ...)``."""
+    pos = np.array([p[1] for p in known], dtype=float).reshape(-1, 2)
+    step = np.array([p[2] for p in known], dtype=float).reshape(-1, 2)
+    rad = np.array([p[0].radius for p in known], dtype=float)
+    return pos, step, rad
+
+
 def _pairs(known: tuple) -> list[tuple[int, int]]:
     if len(known) < 2:
         return []
-    pos = np.array([p[1] for p in known])
-    step = np.array([p[2] for p in known])
-    rad = np.array([p[0].radius for p in known])
-    pairs = geometry.potential_conflicts(pos, step, rad, margin=1e-6)
+    pairs = geometry.potential_conflicts(*_arrays(known), margin=ROUTE_MARGIN)
     ids = [p[0].id for p in known]
     return [(ids[a], ids[b]) for a, b in pairs.tolist()]
 
@@ -438,29 +403,13 @@ def _rectangle_sets(known: tuple, statics: tuple) -> tuple[tuple[int, ...], ...]
 
 
 def _conflict_sets(known: tuple) -> tuple[tuple[int, ...], ...]:
-    """Union-Find over every potential collision among the known proposals.
-
-    A robot that will not take its straight step (it is in a potential collision, or a
-    static disc blocks it) may move anywhere within one step, so it is also linked to every
-    routing robot it could reach this tick: robots whose moves can interact always plan
-    together, and a plan never rests on a neighbour's straight step that will not happen.
-    """
-    ids = [p[0].id for p in known]
-    index = {x: i for i, x in enumerate(ids)}
-    pairs = [(index[a], index[b]) for a, b in _pairs(known)]
-    deviating = np.array([bool(p[4]) for p in known])
-    for a, b in pairs:
-        deviating[a] = deviating[b] = True
-    if not deviating.any():
+    """The routing conflict sets of the known proposals (``negotiation.routing_conflict_sets``)."""
+    if not known:
         return ()
-    pos = np.array([p[1] for p in known])
-    reach = 2.0 * max(p[0].radius for p in known) + 2.0 * max(float(np.hypot(*p[2])) for p in known)
-    close = geometry.potential_conflicts(pos, np.zeros_like(pos), np.full(len(pos), reach / 2))
-    links = pairs + [(a, b) for a, b in close.tolist() if deviating[a] or deviating[b]]
-    sets = [tuple(ids[i] for i in cs.tolist()) for cs in geometry.conflict_sets(len(ids), links)]
-    grouped = {m for cs in sets for m in cs}
-    sets += [(ids[i],) for i in np.flatnonzero(deviating).tolist() if ids[i] not in grouped]
-    return tuple(sets)
+    ids = [p[0].id for p in known]
+    deviating = np.array([bool(p[4]) for p in known])
+    sets = routing_conflict_sets(*_arrays(known), deviating)
+    return tuple(tuple(ids[i] for i in cs.tolist()) for cs in sets)
 
 
 class NegotiateRoute(SassBehaviour):
@@ -511,28 +460,10 @@ class NegotiateRoute(SassBehaviour):
 def _straight_is_free(mine: tuple, others: tuple, obstacles: tuple) -> bool:
     """True if the straight step keeps clear of every static disc and every nearby move."""
     me: RobotInfo = mine[0]
-    p0 = np.asarray(mine[1], dtype=float)
-    d0 = np.asarray(mine[2], dtype=float)
-    if obstacles:
-        obs = np.asarray(obstacles, dtype=float)
-        gap = geometry.min_distance_during_motion(
-            np.broadcast_to(p0, (len(obs), 2)),
-            np.broadcast_to(d0, (len(obs), 2)),
-            obs[:, :2],
-            np.zeros((len(obs), 2)),
-        )
-        if np.any(np.asarray(gap) < obs[:, 2] + me.radius + 1e-6):
-            return False
-    if others:
-        pos = np.array([p[1] for p in others])
-        step = np.array([p[2] for p in others])
-        rad = np.array([p[0].radius for p in others])
-        gap = geometry.min_distance_during_motion(
-            np.broadcast_to(p0, pos.shape), np.broadcast_to(d0, pos.shape), pos, step
-        )
-        if np.any(np.asarray(gap) < rad + me.radius + 1e-6):
-            return False
-    return True
+    pos, step, rad = _arrays(others)
+    return geometry.step_is_clear(
+        mine[1], mine[2], me.radius, obstacles=obstacles, positions=pos, steps=step, radii=rad
+    )
 
 
 class ExecuteRoute(SassBehaviour):

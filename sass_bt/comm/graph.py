@@ -14,7 +14,7 @@ from scipy import sparse
 from scipy.sparse import csgraph
 from scipy.spatial import cKDTree
 
-__all__ = ["as_adjacency", "components", "eccentricities", "unit_disk_graph"]
+__all__ = ["as_adjacency", "components", "eccentricities", "groups", "unit_disk_graph"]
 
 
 def unit_disk_graph(positions: ArrayLike, ranges: ArrayLike | float) -> sparse.csr_array:
@@ -166,3 +166,27 @@ def eccentricities(adjacency: ArrayLike | sparse.sparray | sparse.spmatrix) -> N
         hops = csgraph.shortest_path(sub, directed=False, unweighted=True)
         ecc[members] = hops.max(axis=1).astype(np.int64)
     return ecc
+
+
+def groups(n: int, pairs: ArrayLike, *, min_size: int = 1) -> list[NDArray[np.intp]]:
+    """The connected sets of at least ``min_size`` members of the graph on ``0 … n−1`` whose
+    edges are ``pairs``: each set ascending, the list by smallest member.
+
+    The one connected-components routine (:func:`components`, scipy's) for every graph
+    given as pairs, e.g. conflict sets.
+    """
+    edges = np.asarray(pairs, dtype=np.intp).reshape(-1, 2)
+    if len(edges) and (edges.min() < 0 or edges.max() >= n):
+        raise ValueError(f"pair index out of range 0..{n - 1}")
+    if n == 0:
+        return []
+    adjacency = sparse.csr_array(
+        (np.ones(len(edges), dtype=bool), (edges[:, 0], edges[:, 1])), shape=(n, n)
+    )
+    labels = components(adjacency)
+    order = np.argsort(labels, kind="stable")
+    sizes = np.bincount(labels)
+    sets = np.split(order, np.cumsum(sizes)[:-1])
+    # scipy numbers components in order of their smallest member; say so, not assume it.
+    sets.sort(key=lambda members: int(members[0]))
+    return [members for members in sets if len(members) >= min_size]
