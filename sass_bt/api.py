@@ -62,6 +62,9 @@ class Result:
     """The run's summary (``summary.json`` of ``sass run --out``)."""
     trace: Trace
     scenario: Scenario
+    blackboard_activity: tuple[Any, ...] = ()
+    """With ``debug_blackboard=True``: py_trees' activity stream of the run (the first
+    entries, ``py_trees.blackboard.ActivityItem``), for ``py_trees.display``."""
 
     @property
     def robots(self) -> Any:
@@ -139,13 +142,19 @@ def run(
     seed: int | None = None,
     tree: str | Path | None = None,
     progress: bool = False,
+    debug_blackboard: bool = False,
 ) -> Result:
     """Run a scenario (a file, or a loaded :class:`~sass_bt.scenario.schema.Scenario`).
 
     ``law``, ``planners`` (kind → id), ``planner_params`` (kind → {name: value}) and
     ``seed`` replace the scenario's, checked like the file's; ``tree`` is a YAML or
     BehaviorTree.CPP XML tree file, relative to the current directory.
+    ``debug_blackboard`` runs the ports through py_trees' blackboard Clients (access checks,
+    the activity stream in :attr:`Result.blackboard_activity`), slower, same trace.
     """
+    import contextlib
+
+    from .behaviours import ports
     from .scenario.schema import Scenario, build_scenario
     from .sim.simulation import Simulation
     from .yamlio import load_yaml
@@ -166,8 +175,12 @@ def run(
         )
         if planner_params:
             loaded = with_planner_params(loaded, planner_params, source="planner_params")
-    sim = Simulation(loaded, tree=Path(tree).resolve() if tree else None)
-    result = sim.run(progress=progress)
+    activity: tuple[Any, ...] = ()
+    with ports.debug_blackboard() if debug_blackboard else contextlib.nullcontext() as stream:
+        sim = Simulation(loaded, tree=Path(tree).resolve() if tree else None)
+        result = sim.run(progress=progress)
+        if stream is not None:
+            activity = tuple(stream.data)
     t = result.trace
     n = t.n
     trace = Trace(
@@ -178,7 +191,7 @@ def run(
         alive=np.array(t.alive) if t.alive else np.zeros((0, n), dtype=bool),
         stages=np.array(t.stages, dtype=str) if t.stages else np.zeros((0, n), dtype=str),
     )
-    return Result(result.status, result.ticks, result.summary, trace, loaded)
+    return Result(result.status, result.ticks, result.summary, trace, loaded, activity)
 
 
 def experiment(

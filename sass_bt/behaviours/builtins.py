@@ -24,7 +24,7 @@ from typing import Any
 import py_trees
 from py_trees import common
 
-from . import expr
+from . import expr, ports
 
 # Pre/post-condition attributes of BT.CPP and the ones py_trees cannot mean.
 PRE_CONDITIONS = ("_failureIf", "_successIf", "_skipIf", "_while")
@@ -69,6 +69,39 @@ class _Scope:
         _STORAGE[where] = value
 
 
+class _ClientScope(_Scope):
+    """A :class:`_Scope` through a py_trees Client (``ports.debug_blackboard``): a script's
+    reads and writes go to the activity stream. A script may assign any key of its subtree,
+    so each key is registered for writing when the script first uses it."""
+
+    def __init__(self, name: str, namespace: str, table: Mapping[str, Any]) -> None:
+        super().__init__(namespace, table)
+        self.client = py_trees.blackboard.Client(name=f"{name} (script)")
+
+    def _key(self, key: str) -> str | None:
+        where = self._where(key)
+        if not isinstance(where, str):
+            return None
+        if not self.client.is_registered(where):
+            self.client.register_key(key=where, access=py_trees.common.Access.WRITE)
+        return where
+
+    def exists(self, key: str) -> bool:
+        where = self._key(key)
+        return where is None or self.client.exists(where)
+
+    def get(self, key: str) -> Any:
+        where = self._key(key)
+        return super().get(key) if where is None else self.client.get(where)
+
+    def set(self, key: str, value: Any) -> None:
+        where = self._key(key)
+        if where is None:
+            super().set(key, value)  # raises: a literal
+        else:
+            self.client.set(where, value)
+
+
 class ScopedMixin:
     """A node whose scripts see the blackboard the way its ports would."""
 
@@ -77,7 +110,10 @@ class ScopedMixin:
 
     def bind_scope(self, *, namespace: str, table: Mapping[str, Any]) -> None:
         """Called by ``build_tree``: the node's namespace and its subtree's remaps."""
-        self.scope = _Scope(namespace, table)
+        if ports.debugging():
+            self.scope = _ClientScope(self.name, namespace, table)
+        else:
+            self.scope = _Scope(namespace, table)
 
     def run_script(self, script: expr.Script) -> Any:
         try:

@@ -8,7 +8,9 @@ on every write when ``SASS_CHECK_PORTS=1`` is set (the test suite sets it).
 
 from __future__ import annotations
 
+import contextlib
 import os
+from collections.abc import Iterator
 from typing import Any
 
 import py_trees
@@ -45,6 +47,37 @@ def _check_writes() -> bool:
     return os.environ.get("SASS_CHECK_PORTS", "") not in ("", "0")
 
 
+_debugging = False
+
+
+def debugging() -> bool:
+    """Whether trees set up now go through blackboard Clients (:func:`debug_blackboard`)."""
+    return _debugging
+
+
+@contextlib.contextmanager
+def debug_blackboard(*, stream_size: int = 10_000) -> Iterator[py_trees.blackboard.ActivityStream]:
+    """Trees set up inside read and write their ports through py_trees' blackboard Clients.
+
+    The fast path (a dictionary access a port) skips the Clients, so py_trees' access checks
+    (a write to a key registered for reading raises) and its activity stream (who read and
+    wrote what) see nothing. Inside this context ports go through the Clients at their cost
+    (about 12 µs a read or write instead of well under one); the values, and so the trace,
+    are the same. Yields the activity stream, which keeps the first ``stream_size`` entries.
+    """
+    global _debugging
+    before = _debugging, py_trees.blackboard.Blackboard.activity_stream
+    _debugging = True
+    py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=stream_size)
+    stream = py_trees.blackboard.Blackboard.activity_stream
+    assert stream is not None
+    try:
+        yield stream
+    finally:
+        _debugging = before[0]
+        py_trees.blackboard.Blackboard.activity_stream = before[1]
+
+
 class FastPortsMixin(PortsMixin):
     """Abstract (declares no ports): the fast path for any ports-enabled node."""
 
@@ -62,6 +95,29 @@ class FastPortsMixin(PortsMixin):
             port: self._get_blackboard_key(port)
             for port in (*self.input_ports(), *self.output_ports())
         }
+        if _debugging:  # this node's ports go through its Client (debug_blackboard)
+            self.get_input = self._client_get_input  # type: ignore[method-assign]
+            self._set_output = self._client_set_output  # type: ignore[method-assign]
+
+    def _client_get_input(self, port_name: str, default: Any = None) -> Any:
+        """:meth:`get_input` through the Client: access-checked, in the activity stream."""
+        if port_name not in self._port_keys:
+            raise KeyError(f"{self.name}: input port '{port_name}' not defined")
+        try:
+            return self.blackboard_client.get(port_name)
+        except KeyError:
+            pass
+        return FastPortsMixin.get_input(self, port_name, default)
+
+    def _client_set_output(self, port_name: str, value: Any) -> None:
+        """:meth:`_set_output` through the Client: a write to an input port raises."""
+        if self._check and port_name in self.output_ports():
+            want = self.output_ports()[port_name].data_type
+            if not is_instance_of_type(value, want):
+                raise TypeError(
+                    f"{self.name}: value {value!r} of port '{port_name}' is not of type {want}"
+                )
+        self.blackboard_client.set(port_name, value)
 
     def port_key(self, port_name: str) -> str:
         """The absolute blackboard key a port reads or writes."""

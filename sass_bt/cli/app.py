@@ -12,7 +12,15 @@ from typing import Any
 
 from .. import bundled
 from ..errors import SassError
-from .common import _planner_overrides, format_summary
+from .common import (
+    ACTIVITY_FILE,
+    _debug_blackboard,
+    _planner_overrides,
+    activity_summary,
+    activity_text,
+    dropped_params_notes,
+    format_summary,
+)
 
 # Each of these modules adds its sub-commands with ``register(subparsers)``.
 _SUBCOMMANDS = (
@@ -79,12 +87,11 @@ def load_run_scenario(args: argparse.Namespace) -> Any:
     from ..api import with_planner_params
     from ..scenario.schema import load_scenario
 
-    scenario = load_scenario(
-        bundled.scenario_path(args.scenario),
-        law=args.law,
-        seed=args.seed,
-        planners=_planner_overrides(args.planner),
-    )
+    path = bundled.scenario_path(args.scenario)
+    swaps = _planner_overrides(args.planner)
+    scenario = load_scenario(path, law=args.law, seed=args.seed, planners=swaps)
+    for note in dropped_params_notes(path, scenario, swaps):
+        print(f"sass: note: {note}", file=sys.stderr)
     params = planner_params(getattr(args, "param", None))
     return with_planner_params(scenario, params, source="--param") if params else scenario
 
@@ -96,6 +103,7 @@ RUN_OUTPUTS = (
     "tree_status.json.gz",
     "timeline.json.gz",
     "replay.html",
+    ACTIVITY_FILE,
 )
 """Every file ``sass run --out`` may write; the ones a run does not write are removed."""
 
@@ -132,14 +140,18 @@ def cmd_run(args: argparse.Namespace) -> int:
     tree = _tree_option(args.tree)
     out = outputs.output_dir(args.out) if args.out else None
     scenario = load_run_scenario(args)
-    sim = Simulation(scenario, tree=tree, record_tree=out is not None)
-    timeline = None
-    if out is not None:
-        from ..replay.timeline import TimelineRecorder
+    debug = _debug_blackboard(args.debug_blackboard)
+    with debug as stream:
+        sim = Simulation(scenario, tree=tree, record_tree=out is not None)
+        timeline = None
+        if out is not None:
+            from ..replay.timeline import TimelineRecorder
 
-        timeline = TimelineRecorder(sim)
-    result = sim.run(progress=not args.quiet and sys.stderr.isatty())  # silent in pipes
+            timeline = TimelineRecorder(sim)
+        result = sim.run(progress=not args.quiet and sys.stderr.isatty())  # silent in pipes
     print(format_summary(result.summary, dt=scenario.dt))
+    if stream is not None:
+        print(activity_summary(stream.data, limit=stream.maximum_size))
     if out is None:
         return 0 if result.status == "completed" else 3
     from ..sim.plot import plot_trajectories  # matplotlib only when a picture is asked for
@@ -162,6 +174,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         write("tree_status.json.gz", sim.recorder.write)
     if timeline is not None:
         write("timeline.json.gz", timeline.write)
+    if stream is not None:
+        write(ACTIVITY_FILE, lambda p: p.write_text(activity_text(stream.data), encoding="utf-8"))
     stale = [out / n for n in RUN_OUTPUTS if out / n not in written and (out / n).exists()]
     if args.replay:
         stale = [p for p in stale if p.name != "replay.html"]
@@ -222,6 +236,12 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         "--replay", action="store_true", help="also write replay.html (see `sass replay`)"
     )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument(
+        "--debug-blackboard",
+        action="store_true",
+        help="ports through py_trees' blackboard Clients: access checks and the activity "
+        f"stream (--out DIR/{ACTIVITY_FILE}); slower, same trace",
+    )
     run.add_argument(
         "--runtime",
         choices=("sim", "zenoh"),

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import collections
+import contextlib
 from collections.abc import Sequence
 from typing import Any
 
@@ -18,6 +20,33 @@ def _planner_overrides(values: Sequence[str] | None) -> dict[str, str]:
             )
         out[kind.strip()] = name.strip()
     return out
+
+
+def dropped_params_notes(path: str, scenario: Any, swaps: dict[str, str]) -> list[str]:
+    """One line per planner swapped on the command line that runs without the parameters
+    the scenario file gives its kind: the loader drops them, as they were written for the
+    planner the file names and this one does not take them (``scenario`` is the loaded,
+    swapped scenario)."""
+    from ..scenario.schema import DEFAULT_PLANNERS
+    from ..yamlio import load_yaml
+
+    if not swaps:
+        return []
+    data, _ = load_yaml(path)
+    data = data if isinstance(data, dict) else {}
+    file_params = data.get("planner_params") or {}
+    file_planners = {**DEFAULT_PLANNERS, **(data.get("planners") or {})}
+    notes = []
+    for kind, name in swaps.items():
+        params = file_params.get(kind) if isinstance(file_params, dict) else None
+        if isinstance(params, dict) and params and kind not in scenario.planner_params:
+            names = ", ".join(sorted(str(p) for p in params))
+            notes.append(
+                f"--planner {kind}={name}: the scenario's planner_params.{kind} ({names}) are "
+                f"for '{file_planners.get(kind)}' and are not used (give parameters of "
+                f"'{name}' with --param {kind}.NAME=VALUE)"
+            )
+    return notes
 
 
 def format_summary(s: dict[str, Any], *, dt: float | None = None) -> str:
@@ -89,3 +118,37 @@ def format_summary(s: dict[str, Any], *, dt: float | None = None) -> str:
     ]
     width = max(len(k) for k, _ in rows)
     return "\n".join(f"{k.ljust(width)}  {v}" for k, v in rows)
+
+
+ACTIVITY_FILE = "blackboard_activity.txt"
+"""The activity stream ``sass run --debug-blackboard --out DIR`` writes."""
+
+
+def _debug_blackboard(on: bool) -> Any:
+    """``ports.debug_blackboard()`` when asked for, else a context yielding ``None``."""
+    if not on:
+        return contextlib.nullcontext()
+    from ..behaviours import ports
+
+    return ports.debug_blackboard()
+
+
+def activity_summary(items: Sequence[Any], *, limit: int) -> str:
+    """One line: how many entries the activity stream kept, by activity type."""
+    counts = collections.Counter(item.activity_type for item in items)
+    kinds = ", ".join(f"{kind} {n}" for kind, n in sorted(counts.items()))
+    kept = f"the first {len(items)}" if len(items) > limit else f"{len(items)}"
+    return f"blackboard activity: {kept} entries ({kinds or 'none'})"
+
+
+def activity_text(items: Sequence[Any]) -> str:
+    """The activity stream, one entry a line: key, activity, client, value (as py_trees'
+    ``display`` shows it, without terminal colours)."""
+    lines = ["key\tactivity\tclient\tvalue"]
+    for item in items:
+        value = "" if item.current_value is None else repr(item.current_value)
+        if len(value) > 120:
+            value = value[:117] + "..."
+        client = item.client_name.replace("\n", " ")
+        lines.append(f"{item.key}\t{item.activity_type}\t{client}\t{value}")
+    return "\n".join(lines) + "\n"

@@ -1,4 +1,5 @@
-"""``sass planners list`` and ``sass compare``: what is installed, and what swapping one buys.
+"""``sass planners list|check`` and ``sass compare``: what is installed, whether it keeps the
+contract, and what swapping one buys.
 
 ``sass compare SCENARIO --planner formation=cata-u --seeds 10`` runs the scenario over the
 same seeds twice, once with the scenario's planners (side A) and once with the swapped ones
@@ -41,7 +42,7 @@ def format_planners(specs: Iterable[registry.PlannerSpec]) -> tuple[str, list[st
             cls = spec.load()
         except PlannerError as exc:
             lines.append(f"  {spec.id}  [cannot be loaded]")
-            lines.append(f"      from  {spec.origin}")
+            lines.append(f"      from  {_origin(spec)}")
             for other in spec.clashes:
                 lines.append(f"      and   {other.origin}")
             lines.append(f"      error {exc}")
@@ -50,7 +51,7 @@ def format_planners(specs: Iterable[registry.PlannerSpec]) -> tuple[str, list[st
         doc = (cls.__doc__ or "").strip().splitlines()
         summary = f"  {doc[0]}" if doc else ""
         lines.append(f"  {spec.id}  {cls.__name__}{summary}")
-        lines.append(f"      from  {spec.origin}")
+        lines.append(f"      from  {_origin(spec)}")
         declared = getattr(cls, "PARAMETERS", ())
         if not declared:
             lines.append("      no parameters")
@@ -64,10 +65,39 @@ def format_planners(specs: Iterable[registry.PlannerSpec]) -> tuple[str, list[st
     return "\n".join(lines), problems
 
 
+def _origin(spec: registry.PlannerSpec) -> str:
+    if spec.distribution is None and ":" in spec.id:
+        module = spec.id.partition(":")[0]
+        return f"module {module}, imported by name (allowed by --allow-import)"
+    return spec.origin
+
+
+def named_specs(items: Sequence[str]) -> list[registry.PlannerSpec]:
+    """``KIND=NAME`` arguments as planner specs: an installed id, or ``module:Class`` from a
+    module allowed by ``--allow-import`` (as ``sass run`` allows them); nothing imported."""
+    from .common import _planner_overrides
+
+    out = []
+    for item in items:
+        for kind, name in _planner_overrides([item]).items():
+            if kind not in KINDS:
+                registry.available(kind)  # raises with the known kinds
+            if ":" in name:
+                registry.check_import(name, what=f"{kind} planner '{name}'")
+                out.append(registry.PlannerSpec(name, kind, name, distribution=None))
+            else:
+                out.append(registry.spec(kind, name))
+    return out
+
+
 def cmd_list(args: argparse.Namespace) -> int:
     if args.kind is not None and args.kind not in KINDS:
         registry.available(args.kind)  # raises with the known kinds
-    text, problems = format_planners(registry.specs(args.kind))
+    if args.planners:
+        chosen = [s for s in named_specs(args.planners) if args.kind in (None, s.kind)]
+    else:
+        chosen = registry.specs(args.kind)
+    text, problems = format_planners(chosen)
     print(text or "no planners installed")
     if problems:
         raise PlannerError(
@@ -75,6 +105,29 @@ def cmd_list(args: argparse.Namespace) -> int:
             fix="see the listing above",
         )
     return 0
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    """The conformance suite (``sass_bt.testing``) on the named or every installed planner."""
+    from ..planning import conformance
+
+    chosen = named_specs(args.planners) if args.planners else registry.specs(args.kind)
+    chosen = [s for s in chosen if args.kind in (None, s.kind)]
+    failed = 0
+    for spec in chosen:
+        print(f"{spec.kind} planner {spec.id}")
+        for check in conformance.check_planner(spec.id, spec.kind):
+            try:
+                check()
+            except AssertionError as exc:
+                failed += 1
+                message = " ".join(str(exc).split())
+                print(f"  FAIL  {check.name}: {message}")
+            else:
+                print(f"  ok    {check.name}")
+    checks = len(chosen) * len(conformance.CHECKS)
+    print(f"{checks - failed} passed, {failed} failed")
+    return 1 if failed else 0
 
 
 # --------------------------------------------------------------------------- compare
@@ -145,6 +198,7 @@ def compare(
     law: str | None = None,
     tree: str | None = None,
     progress: Callable[[str], None] | None = None,
+    notice: Callable[[str], None] | None = None,
 ) -> Comparison:
     """Run ``scenario`` with its planners and with ``swaps`` over the same seeds.
 
@@ -158,6 +212,11 @@ def compare(
         raise SassError("nothing to compare", fix="swap a planner, e.g. --planner formation=cata-u")
     base = load_scenario(scenario, law=law)
     swapped = load_scenario(scenario, law=law, planners=swaps)
+    if notice is not None:
+        from .common import dropped_params_notes
+
+        for line in dropped_params_notes(str(scenario), swapped, swaps):
+            notice(line)
     for loaded in (base, swapped):
         for kind, name in loaded.planners.items():
             registry.create(kind, name, loaded.planner_params.get(kind))
@@ -224,28 +283,77 @@ def format_per_seed(result: Comparison) -> str:
     return "\n".join("  ".join(cell.rjust(widths[c]) for c, cell in enumerate(row)) for row in rows)
 
 
+@dataclasses.dataclass(frozen=True)
+class Paired:
+    """One metric over the shared seeds: each side's mean ± sd, B − A per seed, the test."""
+
+    a: tuple[float, float]
+    b: tuple[float, float]
+    diff: tuple[float, float]
+    """Mean and sd of B − A over the seeds (the paired difference)."""
+    p: float | None
+    """Two-sided Wilcoxon signed-rank p over the seeds, as the experiment report tests;
+    ``None`` when B equals A on every seed."""
+    n: int
+    """Seeds paired."""
+    ties: int
+
+
+def paired(result: Comparison, read: Callable[[dict[str, Any]], float]) -> Paired:
+    """The paired comparison of one metric: seed ``k`` ran both sides from the same state."""
+    from ..experiments.report import _wilcoxon  # the report's test, so the two agree
+
+    a_side, b_side = result.sides
+    a = [float(read(s)) for s in a_side.runs]
+    b = [float(read(s)) for s in b_side.runs]
+    diffs = [y - x for x, y in zip(a, b, strict=True)]
+    return Paired(
+        a=_mean_sd(a),
+        b=_mean_sd(b),
+        diff=_mean_sd(diffs),
+        p=_wilcoxon(diffs),
+        n=len(diffs),
+        ties=sum(1 for d in diffs if d == 0),
+    )
+
+
+def _p_cell(test: Paired, alpha: float) -> str:
+    if test.p is None:
+        return "equal"
+    return f"{test.p:.3g}" + (" *" if test.p < alpha else "")
+
+
 def format_comparison(result: Comparison) -> str:
-    """The side-by-side table: mean ± sd over the seeds, and B − A."""
+    """The summary table: each side's mean ± sd over the seeds, and the paired test of B − A."""
+    from ..experiments.report import ALPHA
+
     a, b = result.sides
     seeds = result.seeds
     span = f"{seeds[0]}..{seeds[-1]}" if len(seeds) > 1 else f"{seeds[0]}"
-    rows: list[tuple[str, str, str, str]] = [
-        ("", "A: scenario's planners", "B: swapped", "B - A"),
+    rows: list[tuple[str, ...]] = [
+        ("", "A: scenario's planners", "B: swapped", "B - A (paired)", "p", "n"),
     ]
     for kind in KINDS:
         pa, pb = a.planners.get(kind, ""), b.planners.get(kind, "")
-        rows.append((f"{kind} planner", pa, pb, "" if pa == pb else "swapped"))
-    rows.append(("runs completed", _completed(a, seeds), _completed(b, seeds), ""))
+        rows.append((f"{kind} planner", pa, pb, "" if pa == pb else "swapped", "", ""))
+    rows.append(("runs completed", _completed(a, seeds), _completed(b, seeds), "", "", ""))
     for key, name, read in METRICS:
         ratio = key.endswith("ratio")
-        ma, sa = _mean_sd([read(s) for s in a.runs])
-        mb, sb = _mean_sd([read(s) for s in b.runs])
+        test = paired(result, read)
+
+        def cell(pair: tuple[float, float], sign: str = "", ratio: bool = ratio) -> str:
+            mean, sd = pair
+            text = f"{mean:{sign}.3f}" if ratio else f"{mean:{sign}.1f}"
+            return f"{text} ± {_figure(sd, ratio)}"
+
         rows.append(
             (
                 name,
-                f"{_figure(ma, ratio)} ± {_figure(sa, ratio)}",
-                f"{_figure(mb, ratio)} ± {_figure(sb, ratio)}",
-                f"{mb - ma:+.3f}" if ratio else f"{mb - ma:+.1f}",
+                cell(test.a),
+                cell(test.b),
+                cell(test.diff, "+"),
+                _p_cell(test, ALPHA),
+                str(test.n),
             )
         )
     ratios = [[s["formation_distance"]["ratio"] for s in side.runs] for side in (a, b)]
@@ -255,15 +363,20 @@ def format_comparison(result: Comparison) -> str:
             f"{min(ratios[0]):.3f}..{max(ratios[0]):.3f}",
             f"{min(ratios[1]):.3f}..{max(ratios[1]):.3f}",
             "",
+            "",
+            "",
         )
     )
-    widths = [max(len(row[c]) for row in rows) for c in range(4)]
+    widths = [max(len(row[c]) for row in rows) for c in range(len(rows[0]))]
     head = (
         f"{result.scenario}, law {result.law}, seeds {span} ({len(seeds)} runs a side); "
-        "mean ± sd over the seeds"
+        "mean ± sd over the seeds; B - A per seed, two-sided Wilcoxon signed-rank p "
+        f"(* p < {ALPHA}; equal: B = A on every seed)"
     )
     body = [
-        "  ".join((row[0].ljust(widths[0]), *(row[c].rjust(widths[c]) for c in (1, 2, 3)))).rstrip()
+        "  ".join(
+            (row[0].ljust(widths[0]), *(row[c].rjust(widths[c]) for c in range(1, len(row))))
+        ).rstrip()
         for row in rows
     ]
     return "\n".join([head, *body])
@@ -289,6 +402,17 @@ def comparison_json(result: Comparison) -> dict[str, Any]:
             }
             for side in result.sides
         },
+        "paired": {
+            key: {
+                "mean_difference": test.diff[0],
+                "sd_difference": test.diff[1],
+                "p": test.p,
+                "n": test.n,
+                "ties": test.ties,
+            }
+            for key, _, read in METRICS
+            for test in (paired(result, read),)
+        },
     }
 
 
@@ -298,14 +422,17 @@ def cmd_compare(args: argparse.Namespace) -> int:
     def note(text: str) -> None:
         print(f"sass compare: {text}", file=sys.stderr, flush=True)
 
+    from .. import bundled
+
     result = compare(
-        args.scenario,
+        bundled.scenario_path(args.scenario),  # a shipped scenario by name, as `sass run`
         _planner_overrides(args.planner),
         n_seeds=args.seeds,
         seeds=range(args.seed, args.seed + args.seeds) if args.seed is not None else None,
         law=args.law,
         tree=args.tree,
         progress=None if args.quiet else note,
+        notice=lambda text: print(f"sass: note: {text}", file=sys.stderr, flush=True),
     )
     print(format_comparison(result))
     if args.per_seed:
@@ -323,14 +450,36 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 
 def register(subparsers: Any) -> None:
-    """Add ``planners list`` and ``compare`` to the ``sass`` command line."""
+    """Add ``planners list|check`` and ``compare`` to the ``sass`` command line."""
+    from .app import add_allow_import
+
     planners = subparsers.add_parser("planners", help="the installed planners")
     sub = planners.add_subparsers(dest="planners_command", required=True)
     listing = sub.add_parser(
         "list", help="every installed planner: kind, parameters and where it comes from"
     )
     listing.add_argument("--kind", help=f"only this kind ({', '.join(KINDS)})")
+    listing.add_argument(
+        "planners",
+        nargs="*",
+        metavar="KIND=NAME",
+        help="only these; a NAME may be module:Class (with --allow-import)",
+    )
+    add_allow_import(listing)
     listing.set_defaults(func=cmd_list)
+
+    check = sub.add_parser(
+        "check", help="run the planner conformance suite (sass_bt.testing) on planners"
+    )
+    check.add_argument("--kind", help=f"only this kind ({', '.join(KINDS)})")
+    check.add_argument(
+        "planners",
+        nargs="*",
+        metavar="KIND=NAME",
+        help="default: every installed planner; a NAME may be module:Class (with --allow-import)",
+    )
+    add_allow_import(check)
+    check.set_defaults(func=cmd_check)
 
     cmp = subparsers.add_parser(
         "compare",
@@ -351,4 +500,5 @@ def register(subparsers: Any) -> None:
     cmp.add_argument("--per-seed", action="store_true", help="also print one line per run")
     cmp.add_argument("--out", help="write the per-seed numbers to this JSON file")
     cmp.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    add_allow_import(cmp)
     cmp.set_defaults(func=cmd_compare)
