@@ -20,20 +20,16 @@ two rules, each counted in the plan, keep the set from stalling where the plain 
 
 from __future__ import annotations
 
-import difflib
 import math
 from typing import Any, ClassVar
 
 import numpy as np
 
-from sass_bt import geometry
+from planners import _routing_shared as shared
 from sass_bt.planning.api import Infeasible, Parameter, RoutingPlan, RoutingRequest
 
-_AT_GOAL = 1e-9
+_AT_GOAL = shared.AT_GOAL
 """An agent nearer than this to its goal is there: it passes the turn."""
-
-_OVERLAP_TOL = 1e-9
-"""Start positions closer than ``r_i + r_j − tol`` are an overlap (the request is infeasible)."""
 
 
 class PaperStopGo:
@@ -77,29 +73,23 @@ class PaperStopGo:
     )
 
     def __init__(self, **params: Any) -> None:
-        known = {p.name: p for p in self.PARAMETERS}
-        for name in params:
-            if name not in known:
-                close = difflib.get_close_matches(name, known, n=1)
-                hint = f" (did you mean {close[0]!r}?)" if close else ""
-                raise TypeError(
-                    f"{self.ID}: unknown parameter {name!r}{hint}; known: {', '.join(known)}"
-                )
+        shared.check_names(self.ID, params, self.PARAMETERS)
         values = {p.name: params.get(p.name, p.default) for p in self.PARAMETERS}
-        self.turn_degrees: float = _number(values["turn_degrees"], "turn_degrees", self.ID)
-        self.turn_radians: float = _number(values["turn_radians"], "turn_radians", self.ID)
-        self.fallback_angles: tuple[float, ...] = _angles(values["fallback_angles"], self.ID)
+        self.turn_degrees: float = shared.number(values["turn_degrees"], "turn_degrees", self.ID)
+        self.turn_radians: float = shared.number(values["turn_radians"], "turn_radians", self.ID)
+        self.fallback_angles: tuple[float, ...] = shared.angles(
+            values["fallback_angles"], "fallback_angles", self.ID
+        )
         if not isinstance(values["geodesic"], bool):
             raise TypeError(f"{self.ID}: geodesic must be a bool, got {values['geodesic']!r}")
         self.geodesic: bool = values["geodesic"]
-        clearance = _number(values["clearance"], "clearance", self.ID)
+        clearance = shared.number(values["clearance"], "clearance", self.ID)
         if clearance < 0.0:
             raise ValueError(f"{self.ID}: clearance must be ≥ 0, got {clearance!r}")
         self.clearance: float = clearance
 
     def __repr__(self) -> str:
-        inner = ", ".join(f"{p.name}={getattr(self, p.name)!r}" for p in self.PARAMETERS)
-        return f"PaperStopGo({inner})"
+        return shared.describe("PaperStopGo", self, self.PARAMETERS)
 
     # ----------------------------------------------------------------------- planning
 
@@ -116,7 +106,7 @@ class PaperStopGo:
         rad = np.array([a.radius for a in agents], dtype=float)
         obstacles = np.array(request.obstacles, dtype=float).reshape(-1, 3)
         moving = np.array(request.moving, dtype=float).reshape(-1, 5)
-        problem = _start_overlap(request, pos, rad, obstacles)
+        problem = shared.start_overlap(request, pos, rad, obstacles)
         if problem is not None:
             return Infeasible(problem)
         arrived = np.hypot(*(goal - pos).T) < _AT_GOAL
@@ -197,17 +187,17 @@ class PaperStopGo:
         obstacles: np.ndarray,
     ) -> np.ndarray:
         """The goal, or the next corner of the shortest way around the static discs."""
-        if not self.geodesic or len(obstacles) == 0:
+        if not self.geodesic:
             return goal
-        waypoint = geometry.waypoint_around_discs(
+        return shared.geodesic_target(
             here,
             goal,
+            radius,
             obstacles[:, :2],
-            obstacles[:, 2] + radius + self.clearance,
-            resolution=max(radius / 2.0, 1.0),
-            tol=self.clearance,
+            obstacles[:, 2],
+            clearance=self.clearance,
+            resolution=None,
         )
-        return goal if waypoint is None else waypoint
 
     def _free(
         self,
@@ -228,54 +218,7 @@ class PaperStopGo:
         other_rad = np.concatenate((rad[others], obstacles[:, 2], moving[:, 4]))
         if len(other_pos) == 0:
             return np.ones(len(options), dtype=bool)
-        needed = other_rad + rad[k] + self.clearance
-        now = np.atleast_1d(
-            geometry.min_distance_during_motion(pos[k], np.zeros(2), other_pos, np.zeros(2))
+        clear = shared.swept_clear(
+            pos[k], float(rad[k]), options, other_pos, other_step, other_rad, self.clearance
         )
-        # Discs already closer than the clearance may not come closer, but may move apart.
-        threshold = np.minimum(needed, now)
-        closest = geometry.min_distance_during_motion(
-            pos[k], options[:, None, :], other_pos[None, :, :], other_step[None, :, :]
-        )
-        return np.all(np.asarray(closest) >= threshold[None, :], axis=1)
-
-
-# --------------------------------------------------------------------------- helpers
-
-
-def _start_overlap(
-    request: RoutingRequest, pos: np.ndarray, rad: np.ndarray, obstacles: np.ndarray
-) -> str | None:
-    pairs = geometry.overlaps(pos, rad, tol=_OVERLAP_TOL)
-    if len(pairs):
-        i, j = (int(v) for v in pairs[0])
-        return f"robots {request.agents[i].id} and {request.agents[j].id} overlap at the start"
-    if len(obstacles):
-        gap = pos[:, None, :] - obstacles[None, :, :2]
-        distance = np.sqrt(np.einsum("ijk,ijk->ij", gap, gap))
-        hit = distance < rad[:, None] + obstacles[None, :, 2] - _OVERLAP_TOL
-        if hit.any():
-            i, j = (int(v) for v in np.argwhere(hit)[0])
-            return f"robot {request.agents[i].id} overlaps obstacle {j} at the start"
-    return None
-
-
-def _number(value: Any, name: str, owner: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise TypeError(f"{owner}: {name} must be a number, got {value!r}")
-    if not math.isfinite(float(value)):
-        raise ValueError(f"{owner}: {name} must be finite, got {value!r}")
-    return float(value)
-
-
-def _angles(value: Any, owner: str) -> tuple[float, ...]:
-    if isinstance(value, str | bytes) or not isinstance(value, tuple | list):
-        raise TypeError(f"{owner}: fallback_angles must be a sequence of degrees")
-    angles: list[float] = []
-    for item in value:
-        if isinstance(item, bool) or not isinstance(item, int | float):
-            raise TypeError(f"{owner}: fallback_angles must hold numbers, got {item!r}")
-        if not 0.0 < float(item) <= 180.0:
-            raise ValueError(f"{owner}: fallback angle {item!r} is not in (0, 180] degrees")
-        angles.append(float(item))
-    return tuple(angles)
+        return np.all(clear, axis=1)

@@ -24,21 +24,17 @@ Two additions keep the set from locking up where the paper's plain rule does:
 
 from __future__ import annotations
 
-import difflib
 import math
-from collections.abc import Iterable
 from typing import Any, ClassVar
 
 import numpy as np
 
+from planners import _routing_shared as shared
 from sass_bt import geometry
 from sass_bt.planning.api import Infeasible, Parameter, RoutingPlan, RoutingRequest
 
-_AT_GOAL = 1e-9
+_AT_GOAL = shared.AT_GOAL
 """An agent nearer than this to its goal is there: it stands still and is not a wait."""
-
-_OVERLAP_TOL = 1e-9
-"""Start positions closer than ``r_i + r_j − tol`` are an overlap (the request is infeasible)."""
 
 _TIE = 1e-9
 """End distances to the goal closer than this are a tie between the two detour sides."""
@@ -102,16 +98,11 @@ class PriorityRouting:
     )
 
     def __init__(self, **params: Any) -> None:
-        known = {p.name: p for p in self.PARAMETERS}
-        for name in params:
-            if name not in known:
-                close = difflib.get_close_matches(name, known, n=1)
-                hint = f" (did you mean {close[0]!r}?)" if close else ""
-                raise TypeError(
-                    f"{self.ID}: unknown parameter {name!r}{hint}; known: {', '.join(known)}"
-                )
+        shared.check_names(self.ID, params, self.PARAMETERS)
         values = {p.name: params.get(p.name, p.default) for p in self.PARAMETERS}
-        self.detour_angles: tuple[float, ...] = _angles(values["detour_angles"], self.ID)
+        self.detour_angles: tuple[float, ...] = shared.angles(
+            values["detour_angles"], "detour_angles", self.ID
+        )
         self.detour_slack: float | None = _length(values["detour_slack"], "detour_slack", self.ID)
         self.allow_detours: bool = _flag(values["allow_detours"], "allow_detours", self.ID)
         clearance = _length(values["clearance"], "clearance", self.ID)
@@ -125,8 +116,7 @@ class PriorityRouting:
         self.make_way: bool = _flag(values["make_way"], "make_way", self.ID)
 
     def __repr__(self) -> str:
-        inner = ", ".join(f"{p.name}={getattr(self, p.name)!r}" for p in self.PARAMETERS)
-        return f"PriorityRouting({inner})"
+        return shared.describe("PriorityRouting", self, self.PARAMETERS)
 
     # ----------------------------------------------------------------------- planning
 
@@ -145,7 +135,7 @@ class PriorityRouting:
         obstacles = np.array(request.obstacles, dtype=float).reshape(-1, 3)
         moving = np.array(request.moving, dtype=float).reshape(-1, 5)
 
-        problem = _start_overlap(request, pos, rad, obstacles)
+        problem = shared.start_overlap(request, pos, rad, obstacles)
         if problem is not None:
             return Infeasible(problem)
 
@@ -198,17 +188,17 @@ class PriorityRouting:
         static_r: np.ndarray,
     ) -> np.ndarray:
         """Where to steer: the goal, or the next corner of the way around the static discs."""
-        if not self.geodesic or len(static_xy) == 0:
+        if not self.geodesic:
             return goal
-        waypoint = geometry.waypoint_around_discs(
+        return shared.geodesic_target(
             position,
             goal,
+            radius,
             static_xy,
-            static_r + radius + self.clearance,
-            resolution=self.resolution or max(radius / 2.0, 1.0),
-            tol=self.clearance,
+            static_r,
+            clearance=self.clearance,
+            resolution=self.resolution,
         )
-        return goal if waypoint is None else waypoint
 
     def _turns(self) -> tuple[np.ndarray, np.ndarray]:
         """Cosines and sines of the detour angles (computed once per planner)."""
@@ -353,16 +343,10 @@ class _Discs:
             near &= ~self.yielding
         if not near.any():
             return np.ones(len(options), dtype=bool)
-        other_pos, other_step = self.pos[near], self.step[near]
-        needed = self.rad[near] + radius + clearance
-        now = geometry.min_distance_during_motion(position, np.zeros(2), other_pos, np.zeros(2))
-        # Discs already closer than the clearance (touching starts) may not come any closer,
-        # but moving apart stays allowed, so no pair is frozen by the epsilon itself.
-        threshold = np.minimum(needed, now)
-        closest = geometry.min_distance_during_motion(
-            position, options[:, None, :], other_pos[None, :, :], other_step[None, :, :]
+        clear = shared.swept_clear(
+            position, radius, options, self.pos[near], self.step[near], self.rad[near], clearance
         )
-        return np.all(np.asarray(closest) >= threshold[None, :], axis=1)
+        return np.all(clear, axis=1)
 
     def free_both(
         self, row: int, position: np.ndarray, radius: float, options: np.ndarray, clearance: float
@@ -379,14 +363,9 @@ class _Discs:
         if not near.any():
             every = np.ones(len(options), dtype=bool)
             return every, every.copy()
-        other_pos, other_step = self.pos[near], self.step[near]
-        needed = self.rad[near] + radius + clearance
-        now = geometry.min_distance_during_motion(position, np.zeros(2), other_pos, np.zeros(2))
-        threshold = np.minimum(needed, now)
-        closest = geometry.min_distance_during_motion(
-            position, options[:, None, :], other_pos[None, :, :], other_step[None, :, :]
+        clear = shared.swept_clear(
+            position, radius, options, self.pos[near], self.step[near], self.rad[near], clearance
         )
-        clear = np.asarray(closest) >= threshold[None, :]
         ahead = ~self.yielding[near]
         return np.all(clear, axis=1), np.all(clear[:, ahead], axis=1)
 
@@ -402,40 +381,6 @@ def _escapes(position: np.ndarray, target: np.ndarray, step: float) -> np.ndarra
     options = np.concatenate((step * unit, 0.5 * step * unit))
     end_gap = np.hypot(*(target - position - options).T)
     return options[np.argsort(end_gap, kind="stable")]
-
-
-def _start_overlap(
-    request: RoutingRequest, pos: np.ndarray, rad: np.ndarray, obstacles: np.ndarray
-) -> str | None:
-    pairs = geometry.overlaps(pos, rad, tol=_OVERLAP_TOL)
-    if len(pairs):
-        i, j = (int(v) for v in pairs[0])
-        return f"robots {request.agents[i].id} and {request.agents[j].id} overlap at the start"
-    if len(obstacles):
-        gap = pos[:, None, :] - obstacles[None, :, :2]
-        distance = np.sqrt(np.einsum("ijk,ijk->ij", gap, gap))
-        hit = distance < rad[:, None] + obstacles[None, :, 2] - _OVERLAP_TOL
-        if hit.any():
-            i, j = (int(v) for v in np.argwhere(hit)[0])
-            x, y, r = obstacles[j]
-            return (
-                f"robot {request.agents[i].id} overlaps obstacle {j} "
-                f"(at ({x:g}, {y:g}), radius {r:g}) at the start"
-            )
-    return None
-
-
-def _angles(value: Any, owner: str) -> tuple[float, ...]:
-    if isinstance(value, str | bytes) or not isinstance(value, Iterable):
-        raise TypeError(f"{owner}: detour_angles must be a sequence of degrees")
-    angles: list[float] = []
-    for item in value:
-        if isinstance(item, bool) or not isinstance(item, int | float):
-            raise TypeError(f"{owner}: detour_angles must hold numbers, got {item!r}")
-        if not 0.0 < float(item) <= 180.0:
-            raise ValueError(f"{owner}: detour angle {item!r} is not in (0, 180] degrees")
-        angles.append(float(item))
-    return tuple(angles)
 
 
 def _flag(value: Any, name: str, owner: str) -> bool:

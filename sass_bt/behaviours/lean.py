@@ -290,14 +290,18 @@ def _run_decorator(node: py_trees.decorators.Decorator) -> None:
     node.status = new
 
 
-class Retry(_Lean, py_trees.decorators.Retry):
-    """``py_trees.decorators.Retry``, lean (no ``feedback_message``)."""
+class _LeanDecorator(_Lean):
+    """The tick and stop every lean decorator shares; each keeps its own ``update``."""
 
     def stop(self, new_status: Status) -> None:
-        _stop_decorator(self, new_status)
+        _stop_decorator(typing.cast(py_trees.decorators.Decorator, self), new_status)
 
     def _run(self) -> None:
-        _run_decorator(self)
+        _run_decorator(typing.cast(py_trees.decorators.Decorator, self))
+
+
+class Retry(_LeanDecorator, py_trees.decorators.Retry):
+    """``py_trees.decorators.Retry``, lean (no ``feedback_message``)."""
 
     def update(self) -> Status:
         status = self.decorated.status
@@ -307,25 +311,16 @@ class Retry(_Lean, py_trees.decorators.Retry):
         return RUNNING if status is RUNNING else SUCCESS
 
 
-class SuccessIsRunning(_Lean, py_trees.decorators.SuccessIsRunning):
+class SuccessIsRunning(_LeanDecorator, py_trees.decorators.SuccessIsRunning):
     """``py_trees.decorators.SuccessIsRunning``, lean (no ``feedback_message``)."""
-
-    def stop(self, new_status: Status) -> None:
-        _stop_decorator(self, new_status)
-
-    def _run(self) -> None:
-        _run_decorator(self)
 
     def update(self) -> Status:
         status = self.decorated.status
         return RUNNING if status is SUCCESS else status
 
 
-class RestartOnChange(_Lean, _RestartOnChange, register=False):
+class RestartOnChange(_LeanDecorator, _RestartOnChange, register=False):
     """:class:`sass_bt.behaviours.reflexes.RestartOnChange`, lean."""
-
-    def stop(self, new_status: Status) -> None:
-        _stop_decorator(self, new_status)
 
     def _run(self) -> None:
         epoch = self.get_input("epoch")

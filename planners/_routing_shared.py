@@ -1,0 +1,129 @@
+"""What the two routing planners share: parameter checks, the start check, the geodesic
+target and the swept-disc test against discs that hold still or take a committed step."""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+from sass_bt import geometry
+from sass_bt.planning.api import Parameter, RoutingRequest
+
+AT_GOAL = 1e-9
+"""An agent nearer than this to its goal is there."""
+
+OVERLAP_TOL = 1e-9
+"""Start positions closer than ``r_i + r_j − tol`` are an overlap (the request is infeasible)."""
+
+
+def check_names(owner: str, params: dict[str, Any], declared: tuple[Parameter, ...]) -> None:
+    """A TypeError naming an unknown parameter, with the closest known name."""
+    known = [p.name for p in declared]
+    for name in params:
+        if name not in known:
+            close = difflib.get_close_matches(name, known, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise TypeError(f"{owner}: unknown parameter {name!r}{hint}; known: {', '.join(known)}")
+
+
+def describe(name: str, planner: Any, declared: tuple[Parameter, ...]) -> str:
+    """``Name(param=value, …)`` for a planner's ``__repr__``."""
+    inner = ", ".join(f"{p.name}={getattr(planner, p.name)!r}" for p in declared)
+    return f"{name}({inner})"
+
+
+def angles(value: Any, name: str, owner: str) -> tuple[float, ...]:
+    """A sequence of turns in degrees, each in ``(0, 180]``."""
+    if isinstance(value, str | bytes) or not isinstance(value, Iterable):
+        raise TypeError(f"{owner}: {name} must be a sequence of degrees")
+    out: list[float] = []
+    for item in value:
+        if isinstance(item, bool) or not isinstance(item, int | float):
+            raise TypeError(f"{owner}: {name} must hold numbers, got {item!r}")
+        if not 0.0 < float(item) <= 180.0:
+            single = name.replace("_", " ")[:-1]
+            raise ValueError(f"{owner}: {single} {item!r} is not in (0, 180] degrees")
+        out.append(float(item))
+    return tuple(out)
+
+
+def start_overlap(
+    request: RoutingRequest, pos: np.ndarray, rad: np.ndarray, obstacles: np.ndarray
+) -> str | None:
+    """Why the request is infeasible at its start (two discs overlap), or ``None``."""
+    pairs = geometry.overlaps(pos, rad, tol=OVERLAP_TOL)
+    if len(pairs):
+        i, j = (int(v) for v in pairs[0])
+        return f"robots {request.agents[i].id} and {request.agents[j].id} overlap at the start"
+    if len(obstacles):
+        gap = pos[:, None, :] - obstacles[None, :, :2]
+        distance = np.sqrt(np.einsum("ijk,ijk->ij", gap, gap))
+        hit = distance < rad[:, None] + obstacles[None, :, 2] - OVERLAP_TOL
+        if hit.any():
+            i, j = (int(v) for v in np.argwhere(hit)[0])
+            x, y, r = obstacles[j]
+            return (
+                f"robot {request.agents[i].id} overlaps obstacle {j} "
+                f"(at ({x:g}, {y:g}), radius {r:g}) at the start"
+            )
+    return None
+
+
+def geodesic_target(
+    here: np.ndarray,
+    goal: np.ndarray,
+    radius: float,
+    centers: np.ndarray,
+    radii: np.ndarray,
+    *,
+    clearance: float,
+    resolution: float | None,
+) -> np.ndarray:
+    """The goal, or the next corner of the shortest way around the static discs."""
+    if len(centers) == 0:
+        return goal
+    waypoint = geometry.waypoint_around_discs(
+        here,
+        goal,
+        centers,
+        radii + radius + clearance,
+        resolution=resolution or max(radius / 2.0, 1.0),
+        tol=clearance,
+    )
+    return goal if waypoint is None else waypoint
+
+
+def swept_clear(
+    position: np.ndarray,
+    radius: float,
+    options: np.ndarray,
+    other_pos: np.ndarray,
+    other_step: np.ndarray,
+    other_rad: np.ndarray,
+    clearance: float,
+) -> np.ndarray:
+    """``(options, others)``: does each motion of the disc keep clear of each other disc?
+
+    Discs already closer than the clearance (touching starts) may not come any closer, but
+    moving apart stays allowed, so no pair is frozen by the epsilon itself.
+    """
+    needed = other_rad + radius + clearance
+    now = geometry.min_distance_during_motion(position, np.zeros(2), other_pos, np.zeros(2))
+    threshold = np.minimum(needed, now)
+    closest = geometry.min_distance_during_motion(
+        position, options[:, None, :], other_pos[None, :, :], other_step[None, :, :]
+    )
+    return np.asarray(closest) >= threshold[None, :]
+
+
+def number(value: Any, name: str, owner: str) -> float:
+    """A finite number (not a bool)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise TypeError(f"{owner}: {name} must be a number, got {value!r}")
+    if not math.isfinite(float(value)):
+        raise ValueError(f"{owner}: {name} must be finite, got {value!r}")
+    return float(value)
