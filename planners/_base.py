@@ -8,32 +8,11 @@ request into coordinate arrays.
 
 from __future__ import annotations
 
-import difflib
 from typing import Any, ClassVar
 
 import numpy as np
 
-from sass_bt.planning.api import FormationRequest, Infeasible, Parameter
-
-
-def _coerce(owner: str, parameter: Parameter, value: Any) -> Any:
-    """``value`` as ``parameter.type``, or a TypeError naming planner, parameter and type.
-
-    An ``int`` is accepted (and converted) where a ``float`` is declared; a ``bool`` is never
-    accepted as a number, although Python would let it pass as an ``int``.
-    """
-    kind = parameter.type
-    if value is None and parameter.default is None:
-        return None  # "derive it from the request", where the parameter says so
-    is_number = isinstance(value, int | float) and not isinstance(value, bool)
-    if kind is float and is_number:
-        return float(value)
-    if isinstance(value, kind) and (is_number or kind not in (int, float)):
-        return value
-    raise TypeError(
-        f"{owner}: parameter {parameter.name!r} expects {kind.__name__}, "
-        f"got {type(value).__name__} {value!r}"
-    )
+from sass_bt.planning.api import FormationRequest, Infeasible, Parameter, check_parameters
 
 
 class PlannerBase:
@@ -53,21 +32,13 @@ class PlannerBase:
         if len(set(names)) != len(names):
             raise TypeError(f"{cls.__name__}: duplicate parameter names in {names}")
         for parameter in cls.PARAMETERS:
-            _coerce(cls.__name__, parameter, parameter.default)
+            parameter.convert(parameter.default, owner=cls.__name__)
 
     def __init__(self, **params: Any) -> None:
-        declared = {parameter.name: parameter for parameter in self.PARAMETERS}
-        for name in params:
-            if name not in declared:
-                known = ", ".join(repr(key) for key in declared) or "none"
-                close = difflib.get_close_matches(name, list(declared), n=1)
-                hint = f" (did you mean {close[0]!r}?)" if close else ""
-                raise TypeError(
-                    f"{self._owner()}: unknown parameter {name!r}{hint}; known parameters: {known}"
-                )
+        given = check_parameters(self._owner(), self.PARAMETERS, params)
         self._params: dict[str, Any] = {
-            name: _coerce(self._owner(), parameter, params.get(name, parameter.default))
-            for name, parameter in declared.items()
+            p.name: given[p.name] if p.name in given else p.convert(p.default, owner=self._owner())
+            for p in self.PARAMETERS
         }
         self._check()
 

@@ -50,10 +50,19 @@ class PlannerError(SassError):
     """An unknown planner, or a planner parameter that does not fit."""
 
 
+def closest(name: str, known: Iterable[str]) -> str | None:
+    """The known name most like ``name``, if one is close enough to be a typo of it.
+
+    The one did-you-mean of the package: every message that suggests a name asks this.
+    """
+    close = difflib.get_close_matches(name, sorted(set(known)), n=1, cutoff=0.6)
+    return close[0] if close else None
+
+
 def did_you_mean(name: str, known: Iterable[str]) -> str:
-    """Return ``"did you mean 'x'?"`` or a list of the known names."""
+    """Return ``"did you mean 'x'? known: …"`` or a list of the known names."""
     known = sorted(set(known))
-    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
-    if close:
-        return f"did you mean '{close[0]}'? known: {', '.join(known)}"
+    close = closest(name, known)
+    if close is not None:
+        return f"did you mean '{close}'? known: {', '.join(known)}"
     return f"known: {', '.join(known)}"

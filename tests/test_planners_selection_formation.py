@@ -552,20 +552,20 @@ def test_planner_declaration(planner_class: Any) -> None:
     assert planner_class.KIND in KINDS
     assert planner.params == {p.name: p.default for p in planner_class.PARAMETERS}
     assert repr(planner).startswith(f"{planner_class.__name__}(")
-    with pytest.raises(TypeError, match=f"'{planner_class.ID}'.*unknown parameter 'bogus'"):
+    with pytest.raises(TypeError, match=f"'{planner_class.ID}' has no parameter 'bogus'"):
         planner_class(bogus=1)
 
 
 def test_parameter_type_and_value_errors() -> None:
-    with pytest.raises(TypeError, match=r"'cata-u'.*'horizon' expects int, got float"):
+    with pytest.raises(TypeError, match=r"'cata-u'.*'horizon' must be int( or None)?, got float"):
         CataUFormation(horizon=2.5)
-    with pytest.raises(TypeError, match=r"'cata-u'.*'w' expects float, got str"):
+    with pytest.raises(TypeError, match=r"'cata-u'.*'w' must be float( or None)?, got str"):
         CataUFormation(w="0.5")
-    with pytest.raises(TypeError, match=r"'horizon' expects int, got bool"):
+    with pytest.raises(TypeError, match=r"'horizon' must be int( or None)?, got bool"):
         CataUFormation(horizon=True)
     with pytest.raises(TypeError, match=r"did you mean 'horizon'"):
         CataUFormation(horizn=10)
-    with pytest.raises(TypeError, match=r"'linear-partition'.*'objective' expects str"):
+    with pytest.raises(TypeError, match=r"'linear-partition'.*'objective' must be str"):
         LinearPartition(objective=1)
     with pytest.raises(ValueError, match=r"'linear-partition'.*'objective' = 'min'"):
         LinearPartition(objective="min")

@@ -63,7 +63,7 @@ def planner_params(values: Sequence[str] | None) -> dict[str, dict[str, Any]]:
     Values are read as YAML scalars (numbers, booleans, text); the scenario checks them
     like its own ``planner_params``.
     """
-    import yaml
+    from ..yamlio import parse_yaml
 
     out: dict[str, dict[str, Any]] = {}
     for item in values or ():
@@ -75,9 +75,9 @@ def planner_params(values: Sequence[str] | None) -> dict[str, dict[str, Any]]:
                 fix="write e.g. --param formation.length_scale=1000",
             )
         try:
-            value = yaml.safe_load(text) if text.strip() else ""
-        except yaml.YAMLError:
-            value = text
+            value = parse_yaml(text, path="--param")[0] if text.strip() else ""
+        except SassError:
+            value = text  # not YAML: the text as it stands
         out.setdefault(kind, {})[name] = value
     return out
 

@@ -25,6 +25,59 @@ class Parameter:
     default: Any
     description: str
 
+    @property
+    def type_name(self) -> str:
+        """``float``, or ``float or None`` when ``None`` is the default."""
+        name = getattr(self.type, "__name__", str(self.type))
+        return f"{name} or None" if self.default is None else name
+
+    def convert(self, value: Any, *, owner: str) -> Any:
+        """``value`` as this parameter's type, converted where nothing is lost: an ``int``
+        where a ``float`` is declared, a list (as YAML writes it) where a ``tuple`` is;
+        ``None`` where it is the default. A ``bool`` is never a number."""
+        want = self.type
+        is_number = isinstance(value, int | float) and not isinstance(value, bool)
+        if value is None and self.default is None:
+            return None  # "derive it from the request", where the parameter says so
+        if want is float and is_number:
+            return float(value)
+        if want is tuple and isinstance(value, list):
+            return tuple(value)
+        if isinstance(value, want) and (is_number or want not in (int, float)):
+            return value
+        raise ParameterError(
+            f"{owner}: parameter '{self.name}' must be {self.type_name}, got "
+            f"{type(value).__name__} {value!r}",
+            fix=f"{self.name}: {self.description}",
+        )
+
+
+class ParameterError(TypeError):
+    """A planner parameter that the planner does not declare, or of the wrong type."""
+
+    def __init__(self, problem: str, *, fix: str | None = None) -> None:
+        self.problem = problem
+        self.fix = fix
+        super().__init__(problem if fix is None else f"{problem} ({fix})")
+
+
+def check_parameters(
+    owner: str, declared: tuple[Parameter, ...], params: dict[str, Any] | None
+) -> dict[str, Any]:
+    """``params`` checked against ``declared``: names known, values converted by
+    :meth:`Parameter.convert`. The one check of planner parameters: the registry (scenario
+    files, ``--param``, experiment files) and a planner's own ``__init__`` both call it."""
+    from ..errors import did_you_mean
+
+    by_name = {p.name: p for p in declared}
+    out: dict[str, Any] = {}
+    for key, value in (params or {}).items():
+        if key not in by_name:
+            fix = did_you_mean(str(key), by_name) if by_name else "it takes no parameters"
+            raise ParameterError(f"{owner} has no parameter '{key}'", fix=fix)
+        out[key] = by_name[key].convert(value, owner=owner)
+    return out
+
 
 @dataclasses.dataclass(frozen=True)
 class RobotInfo:

@@ -26,7 +26,7 @@ from importlib import metadata
 from typing import Any
 
 from ..errors import PlannerError, did_you_mean
-from .api import KINDS, Parameter
+from .api import KINDS, Parameter, ParameterError, check_parameters
 
 GROUP = "sass_bt.planners.{kind}"
 
@@ -214,45 +214,16 @@ def create(kind: str, name: str, params: dict[str, Any] | None = None) -> Any:
 
 
 def check_params(cls: type, params: dict[str, Any] | None, *, what: str) -> dict[str, Any]:
-    """``params`` checked against ``cls.PARAMETERS``: names known, values of the declared type.
-
-    Conversions that lose nothing are made: an ``int`` where a ``float`` is declared, a list
-    (as YAML writes it) where a ``tuple`` is. ``None`` is accepted where it is the default.
-    """
-    declared: dict[str, Parameter] = {p.name: p for p in getattr(cls, "PARAMETERS", ())}
-    out: dict[str, Any] = {}
-    for key, value in (params or {}).items():
-        if key not in declared:
-            raise PlannerError(
-                f"{what} has no parameter '{key}'",
-                fix=did_you_mean(str(key), declared) if declared else "it takes no parameters",
-            )
-        out[key] = _coerce(declared[key], value, what=what)
-    return out
-
-
-def _coerce(parameter: Parameter, value: Any, *, what: str) -> Any:
-    want = parameter.type
-    is_number = isinstance(value, int | float) and not isinstance(value, bool)
-    if value is None and parameter.default is None:
-        return None
-    if want is float and is_number:
-        return float(value)
-    if want is tuple and isinstance(value, list):
-        return tuple(value)
-    if isinstance(value, want) and (is_number or want not in (int, float)):
-        return value
-    raise PlannerError(
-        f"{what}: parameter '{parameter.name}' must be {describe_type(parameter)}, got "
-        f"{type(value).__name__} {value!r}",
-        fix=f"{parameter.name}: {parameter.description}",
-    )
+    """``params`` checked against ``cls.PARAMETERS``, as a :class:`PlannerError`."""
+    try:
+        return check_parameters(what, tuple(getattr(cls, "PARAMETERS", ())), params)
+    except ParameterError as exc:
+        raise PlannerError(exc.problem, fix=exc.fix) from None
 
 
 def describe_type(parameter: Parameter) -> str:
     """``float``, or ``float or None`` when ``None`` is the default."""
-    name = getattr(parameter.type, "__name__", str(parameter.type))
-    return f"{name} or None" if parameter.default is None else name
+    return parameter.type_name
 
 
 def _without_owner(message: str, name: str, cls: type) -> str:

@@ -17,7 +17,7 @@ from py_trees.ports import PortInformation
 
 from .. import limits
 from ..behaviours.needs import LEVELS
-from ..errors import SassError, TreeError, did_you_mean
+from ..errors import SassError, TreeError, closest, did_you_mean
 from ..yamlio import Located, line_of, load_yaml
 from . import xml
 from .build import build_tree, expand, tree_path
@@ -101,10 +101,8 @@ def suggest(name: str, known: Iterable[str], *, catalogue: str | None = None) ->
     known = sorted(set(known))
     if catalogue is None or len(known) <= 12:
         return did_you_mean(name, known)
-    import difflib
-
-    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
-    head = f"did you mean '{close[0]}'? " if close else ""
+    close = closest(name, known)
+    head = f"did you mean '{close}'? " if close else ""
     return f"{head}see '{catalogue}' for the known ones"
 
 
