@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
+    import networkx
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
@@ -84,6 +85,31 @@ class Result:
             for k in range(len(s["distance"]["per_robot"]))
         ]
         return table(rows)
+
+    def communication_graph(self, *, tick: int | None = None) -> networkx.Graph:
+        """Who could hear whom at the end of ``tick`` (default: the last tick recorded).
+
+        Nodes are the live robots' ids with their ``pos``; an edge links two robots within
+        radio range of each other (``comm.range``). ``sass_bt.comm.graph`` answers questions
+        on it, e.g. ``equilibrium_bound(g)``: the rounds DCM needs to reach equilibrium.
+        """
+        from .comm.graph import communication_graph
+
+        ticks = self.trace.ticks
+        if tick is None:
+            if not len(ticks):
+                raise ValueError("the trace has no tick")
+            row = len(ticks) - 1
+        else:
+            hits = np.flatnonzero(ticks == tick)
+            if not len(hits):
+                first, last = (int(ticks[0]), int(ticks[-1])) if len(ticks) else (0, -1)
+                raise ValueError(f"tick {tick} is not in the trace (it holds {first}..{last})")
+            row = int(hits[0])
+        alive = np.flatnonzero(self.trace.alive[row])
+        return communication_graph(
+            self.trace.positions[row][alive], self.scenario.comm.range, ids=(alive + 1).tolist()
+        )
 
     def plot(self, *, ax: Axes | None = None) -> Figure:
         """The robots' paths (from the trace) and the tasks, on one Axes."""

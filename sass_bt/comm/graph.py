@@ -8,13 +8,29 @@ exposed here as the reference the DCM tests compare against.
 
 from __future__ import annotations
 
+from collections.abc import Hashable, Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 from scipy.sparse import csgraph
 from scipy.spatial import cKDTree
 
-__all__ = ["as_adjacency", "components", "eccentricities", "groups", "unit_disk_graph"]
+if TYPE_CHECKING:
+    import networkx
+
+__all__ = [
+    "as_adjacency",
+    "communication_graph",
+    "components",
+    "eccentricities",
+    "equilibrium_bound",
+    "equilibrium_rounds",
+    "groups",
+    "to_networkx",
+    "unit_disk_graph",
+]
 
 
 def unit_disk_graph(positions: ArrayLike, ranges: ArrayLike | float) -> sparse.csr_array:
@@ -190,3 +206,70 @@ def groups(n: int, pairs: ArrayLike, *, min_size: int = 1) -> list[NDArray[np.in
     # scipy numbers components in order of their smallest member; say so, not assume it.
     sets.sort(key=lambda members: int(members[0]))
     return [members for members in sets if len(members) >= min_size]
+
+
+# --------------------------------------------------------------------------- networkx
+
+
+def to_networkx(
+    adjacency: ArrayLike | sparse.sparray | sparse.spmatrix,
+    *,
+    positions: ArrayLike | None = None,
+    ids: Sequence[int] | None = None,
+) -> networkx.Graph:
+    """The graph as a :class:`networkx.Graph`, for analysis and drawing.
+
+    Row ``k`` of ``adjacency`` is node ``ids[k]`` (robot ids ``1 … n`` by default), with
+    its ``pos`` attribute where ``positions`` are given (``networkx.draw`` takes them as
+    ``pos=nx.get_node_attributes(g, "pos")``); one edge per link.
+    """
+    import networkx as nx
+
+    graph = as_adjacency(adjacency)
+    n = graph.shape[0]
+    names = list(range(1, n + 1)) if ids is None else [int(i) for i in ids]
+    if len(names) != n:
+        raise ValueError(f"{len(names)} ids for {n} nodes")
+    g = nx.Graph()
+    if positions is None:
+        g.add_nodes_from(names)
+    else:
+        pts = np.asarray(positions, dtype=float).reshape(n, -1)
+        g.add_nodes_from(
+            (name, {"pos": tuple(float(x) for x in pts[k])}) for k, name in enumerate(names)
+        )
+    upper = sparse.triu(graph, k=1).tocoo()
+    g.add_edges_from(
+        (names[i], names[j]) for i, j in zip(upper.row.tolist(), upper.col.tolist(), strict=True)
+    )
+    return g
+
+
+def communication_graph(
+    positions: ArrayLike, ranges: ArrayLike | float, *, ids: Sequence[int] | None = None
+) -> networkx.Graph:
+    """Who can hear whom (:func:`unit_disk_graph`) as a :class:`networkx.Graph`."""
+    return to_networkx(unit_disk_graph(positions, ranges), positions=positions, ids=ids)
+
+
+def equilibrium_rounds(g: networkx.Graph) -> dict[Hashable, int]:
+    """DCM rounds each robot needs to reach information equilibrium without loss: its hop
+    eccentricity within its component (0 for a robot alone).
+
+    Each round carries a datum one hop further, so the datum of the farthest robot arrives
+    after exactly that many rounds; with loss a robot needs at least as many.
+    """
+    import networkx as nx
+
+    out: dict[Hashable, int] = {}
+    for nodes in nx.connected_components(g):
+        if len(nodes) == 1:
+            out[next(iter(nodes))] = 0
+        else:
+            out.update(nx.eccentricity(g.subgraph(nodes)))
+    return out
+
+
+def equilibrium_bound(g: networkx.Graph) -> int:
+    """Rounds a lossless DCM exchange over ``g`` lasts: the largest component diameter."""
+    return max(equilibrium_rounds(g).values(), default=0)
