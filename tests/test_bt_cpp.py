@@ -192,6 +192,20 @@ def test_btcpp_style_tree_parses_in_btcpp_and_here(path: Path) -> None:
     assert cpp.status == ours.status
 
 
+@pytest.mark.parametrize("path", BTCPP_STYLE, ids=lambda p: p.name)
+def test_btcpp_style_tree_round_trips_back_into_btcpp(path: Path, tmp_path: Path) -> None:
+    """BT.CPP's file, imported here and exported again, is the same tree to BT.CPP."""
+    original = run_cpp(
+        strip_ports(path.read_text(encoding="utf-8")), conditions_fail=False, ticks=2
+    )
+    doc = loader.import_xml(path)
+    again = tmp_path / "again.xml"
+    again.write_text(xml.export_xml(doc), encoding="utf-8")
+    back = run_cpp(strip_ports(again.read_text(encoding="utf-8")), conditions_fail=False, ticks=2)
+    assert back == original
+    assert xml.export_xml(loader.import_xml(again)) == xml.export_xml(doc)
+
+
 def test_btcpp_style_trees_exist() -> None:
     assert len(BTCPP_STYLE) >= 2
 

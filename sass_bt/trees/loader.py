@@ -970,7 +970,9 @@ def check_xml_file(path: str | Path) -> tuple[TreeDocument | None, list[TreeErro
         return None, [exc]
     doc, errors = check_tree_document(data, lines=lines, path=str(path))
     for err in errors:
-        for tag in xml.BTCPP_BUILTINS:
+        for tag, instead in xml.BTCPP_BUILTINS.items():
             if err.problem == f"unknown node type '{tag}'":
-                err.fix = f"BT.CPP's {tag} has no equivalent in sass-bt; see 'sass nodes'"
+                err.fix = f"BT.CPP's {tag} has no equivalent in sass-bt; " + (
+                    instead or "see 'sass nodes'"
+                )
     return doc, errors

@@ -45,27 +45,28 @@ DIALECTS = ("btcpp", "py_trees")
 BTCPP_FORMAT = "4"
 
 BTCPP_BUILTINS = {
-    "IfThenElse",
-    "ManualSelector",
-    "ParallelAll",
-    "SetBlackboard",
-    "Sleep",
-    "WhileDoElse",
-    "ForceFailure",
-    "LoopDouble",
-    "LoopString",
-    "LoopInt",
-    "LoopBool",
-    "UnsetBlackboard",
-    "WasEntryUpdated",
-    "SkipUnlessUpdated",
-    "WaitValueUpdate",
-    "EntryUpdated",
-    "TryCatch",
-    "AsyncSequence",
-    "AsyncFallback",
+    "IfThenElse": "",
+    "ManualSelector": "",
+    "ParallelAll": "",
+    "SetBlackboard": "write a Script: key := value",
+    "UnsetBlackboard": "",
+    "Sleep": "use Delay delay_msec around AlwaysSuccess",
+    "WhileDoElse": "",
+    "ForceFailure": "use Inverter around ForceSuccess",
+    "LoopDouble": "",
+    "LoopString": "",
+    "LoopInt": "",
+    "LoopBool": "",
+    "WasEntryUpdated": "",
+    "SkipUnlessUpdated": "",
+    "WaitValueUpdate": "",
+    "EntryUpdated": "",
+    "TryCatch": "",
+    "AsyncSequence": "",
+    "AsyncFallback": "",
 }
-"""BT.CPP built-ins without an equivalent here (importing one is an unknown-type error)."""
+"""BT.CPP built-ins without an equivalent here (an unknown-type error), with what to write
+instead where there is a way."""
 _BUILTINS = {
     "Script",
     "ScriptCondition",
@@ -116,6 +117,11 @@ _MODEL_TAGS |= {"decorator": "Decorator"}
 _PORT_TAGS = {"in": "input_port", "out": "output_port", "inout": "inout_port"}
 _EXPLICIT = {"Action", "Condition", "Control", "Decorator"}
 _AUTOREMAP = "\0autoremap"
+_BOOKKEEPING = ("_uid", "_fullpath")
+"""Groot2's attributes of every node: not kept (Groot2 regenerates them)."""
+_META = tuple(
+    dict.fromkeys((*_BOOKKEEPING, "_description", *_CONDITION_ATTRS, "_skipIf", "_while"))
+)
 """Marks a SubTree with ``_autoremap`` until :func:`_expand_autoremap` has remapped it."""
 
 
@@ -532,10 +538,17 @@ def _node(
         }
     lines[where] = x.line
     tag = x.tag
+    _refuse_unknown_meta(x, tag, path)
     if tag in _EXPLICIT and "ID" in attrib:  # <Action ID="X"> is <X>
         tag = attrib.pop("ID")
     out: dict[str, Any] = {}
-    ntype, params = _control_from(tag, attrib)
+    try:
+        ntype, params = _control_from(tag, attrib)
+    except ValueError as exc:
+        problem, fix = exc.args
+        raise TreeError(
+            problem, file=path, line=x.line, place=attrib.get("name") or tag, fix=fix
+        ) from None
     out["type"] = ntype
     lines[(*where, "type")] = x.line
     if "name" in attrib:
@@ -547,7 +560,16 @@ def _node(
     if ntype == "SubTree":
         tid = attrib.pop("ID", "")
         out["tree"] = tid
-        if attrib.pop("_autoremap", "false").strip().lower() in ("true", "1"):
+        auto = attrib.pop("_autoremap", "false").strip().lower()
+        if auto not in ("true", "1", "false", "0"):
+            raise TreeError(
+                f"'_autoremap' is true or false, got {auto!r}",
+                file=path,
+                line=x.line,
+                place=out.get("name") or tag,
+                fix='write _autoremap="true" or leave it out',
+            )
+        if auto in ("true", "1"):
             out[_AUTOREMAP] = True
         remap: dict[str, Any] = {}
         for k, v in attrib.items():
@@ -609,6 +631,22 @@ def _name_siblings(children: list[dict[str, Any]]) -> None:
         if name != base or sum(1 for c in children if c.get("type") == base) > 1:
             child["name"] = name
         taken.add(name)
+
+
+def _refuse_unknown_meta(x: _X, tag: str, path: str) -> None:
+    """An attribute starting with ``_`` that BT.CPP does not define is refused, not dropped."""
+    allowed = (*_META, "_autoremap") if tag in ("SubTree", "SubTreePlus") else _META
+    for key in x.attrib:
+        if key.startswith("_") and key not in allowed:
+            where = "SubTree nodes only" if key == "_autoremap" else None
+            raise TreeError(
+                f"attribute '{key}' is not supported"
+                + (f" here: '_autoremap' is for {where}" if where else ""),
+                file=path,
+                line=x.line,
+                place=x.attrib.get("name") or tag,
+                fix=f"BT.CPP's own are {', '.join((*_META, '_autoremap'))}",
+            )
 
 
 def _refuse_root_key(value: str, x: _X, *, path: str, place: str) -> None:
@@ -729,7 +767,14 @@ def _control_from(tag: str, attrib: dict[str, str]) -> tuple[str, dict[str, Any]
     if tag == "Parallel":
         policy = attrib.pop("policy", "")
         count = attrib.pop("success_count", "-1").strip()
-        attrib.pop("failure_count", None)
+        failures = attrib.pop("failure_count", "1").strip()
+        if count not in ("1", "-1") or failures != "1":
+            raise ValueError(
+                f"Parallel success_count={count!r} failure_count={failures!r} is not "
+                "supported: py_trees' Parallel succeeds on one child or on all, and fails on "
+                "the first failure",
+                "use success_count 1 or -1 and failure_count 1",
+            )
         one = policy == "success_on_one" or (not policy and count == "1")
         return "Parallel", {"policy": "SuccessOnOne" if one else "SuccessOnAll"}
     if tag in ("RetryUntilSuccessful", "Retry"):
