@@ -175,3 +175,22 @@ def test_compare_imports_only_what_is_allowed(
         cells = re.split(r"\s{2,}", line.strip())
         rows[cells[0]] = cells[1:]
     assert rows["formation planner"] == ["cata-u", GREEDY, "swapped"]
+
+
+def test_compare_takes_the_tree_from_the_current_directory(
+    tiny: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    here = tmp_path / "elsewhere"
+    here.mkdir()
+    root = Path(__file__).resolve().parents[1]
+    (here / "mine.yaml").write_text(
+        (root / "trees" / "sass-no-conflict.yaml")
+        .read_text()
+        .replace("include: sass.yaml", f"include: {root / 'trees' / 'sass.yaml'}")
+    )
+    monkeypatch.chdir(here)
+    argv = ["compare", str(tiny), "--planner", "formation=hungarian", "--seeds", "1"]
+    assert cli.main([*argv, "--quiet", "--tree", "mine.yaml"]) == 0
+    assert "runs completed" in capsys.readouterr().out
+    assert cli.main([*argv, "--quiet", "--tree", "missing.yaml"]) == 2
+    assert "'missing.yaml': file not found" in _one_error(capsys)

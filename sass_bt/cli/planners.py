@@ -423,6 +423,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         print(f"sass compare: {text}", file=sys.stderr, flush=True)
 
     from .. import bundled
+    from .app import _tree_option
 
     result = compare(
         bundled.scenario_path(args.scenario),  # a shipped scenario by name, as `sass run`
@@ -430,7 +431,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         n_seeds=args.seeds,
         seeds=range(args.seed, args.seed + args.seeds) if args.seed is not None else None,
         law=args.law,
-        tree=args.tree,
+        tree=_tree_option(args.tree),  # from the current directory, as `sass run --tree`
         progress=None if args.quiet else note,
         notice=lambda text: print(f"sass: note: {text}", file=sys.stderr, flush=True),
     )
@@ -496,7 +497,10 @@ def register(subparsers: Any) -> None:
     cmp.add_argument("--seeds", type=int, default=10, help="number of seeds (default 10)")
     cmp.add_argument("--seed", type=int, help="first seed (default: the scenario's)")
     cmp.add_argument("--law", help="priority law for both sides: Low_E, High_E, T+Low_E, T+High_E")
-    cmp.add_argument("--tree", help="tree YAML file (default: the scenario's)")
+    cmp.add_argument(
+        "--tree",
+        help="tree file, YAML or BT.CPP XML, from the current directory (default: the scenario's)",
+    )
     cmp.add_argument("--per-seed", action="store_true", help="also print one line per run")
     cmp.add_argument("--out", help="write the per-seed numbers to this JSON file")
     cmp.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
