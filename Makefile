@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench paper setup graphviz replay-tools clean
+.PHONY: demo test lint bench paper setup graphviz replay-tools cxx clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -25,6 +25,16 @@ graphviz:
 	    echo "note: install Graphviz for PNG tree diagrams: sudo apt-get install graphviz"; \
 	  fi; }
 
+# The C++ node header (sass tree export --cpp-header) is compiled by the tests with g++.
+cxx:
+	@command -v g++ >/dev/null 2>&1 || { \
+	  if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	    (apt-get update -qq && apt-get install -y -qq g++ >/dev/null) || \
+	      echo "note: could not install g++; the C++ header compile test is skipped"; \
+	  else \
+	    echo "note: for the C++ header compile test: sudo apt-get install g++"; \
+	  fi; }
+
 # The replay's browser test drives Debian's Chromium; MP4 animations go through ffmpeg.
 replay-tools:
 	@command -v chromium >/dev/null 2>&1 && command -v ffmpeg >/dev/null 2>&1 || { \
@@ -39,7 +49,7 @@ replay-tools:
 demo: $(STAMP)
 	$(BIN)/sass run scenarios/static.yaml --out runs/static
 
-test: $(STAMP) graphviz replay-tools
+test: $(STAMP) graphviz replay-tools cxx
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
