@@ -37,6 +37,7 @@ from typing import Any
 from .. import limits
 from ..errors import SassError, did_you_mean
 from ..planning import registry
+from ..scenario import fields
 from ..scenario.fields import Field
 from ..scenario.schema import PROJECT_ROOT, build_scenario, resolve_path
 from ..trees import load_tree_file
@@ -47,47 +48,88 @@ from .trial import Trial, trial_id
 
 FORMAT = 1
 FIGURE_KINDS = ("bar", "table")
-#: Every field of an experiment file, stated once (type, default, meaning); the key sets
-#: below and the docs come from it. ``figures.x`` is the field of every figure.
+#: Every field of an experiment file, stated once: type, default, range, pattern and meaning,
+#: read by the loader through :func:`sass_bt.scenario.fields.check` (as the scenario table
+#: is). ``figures.x`` is the field of every figure. What the table cannot say (a metric
+#: kept by the experiment, an axis of the sweep, a seed listed twice) is checked in code.
 FIELDS: dict[str, Field] = {
     "format": Field(int, FORMAT, "file format version"),
-    "name": Field(str, None, "experiment name (letters, digits, - _ . +); default: file name"),
+    "name": Field(
+        str,
+        None,
+        "experiment name (letters, digits, - _ . +); default: file name",
+        pattern=r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
+        example="use letters, digits, '-', '_', '.', '+'",
+    ),
     "description": Field(str, "", "free text"),
     "scenario": Field(str, None, "base scenario file, relative to this file or the project"),
-    "include": Field(list, None, "a suite: the experiment files it runs"),
+    "include": Field(
+        list, None, "a suite: the experiment files it runs", nonempty=True, example="write [a.yaml]"
+    ),
     "seeds": Field(list, None, "[1, 2, 3] or {start: 1, count: 10}"),
-    "seeds.start": Field(int, 1, "first seed", lo=0),
-    "seeds.count": Field(int, None, "number of seeds", lo=1, hi=limits.MAX_SEEDS),
-    "trials": Field(int, None, "seeds 1..N (or the count of 'seeds')", lo=1, hi=limits.MAX_SEEDS),
-    "overrides": Field(dict, {}, "scenario fields merged into every cell"),
+    "seeds.start": Field(int, 1, "first seed (and the least seed of a list)", lo=0),
+    "seeds.count": Field(
+        int,
+        None,
+        "number of seeds",
+        lo=1,
+        hi=limits.MAX_SEEDS,
+        limit=True,
+        required=True,
+        example="write count: 10",
+    ),
+    "trials": Field(
+        int, None, "seeds 1..N (or the count of 'seeds')", lo=1, hi=limits.MAX_SEEDS, limit=True
+    ),
+    "overrides": Field(
+        dict, {}, "scenario fields merged into every cell", example="write tick_limit: 500"
+    ),
     "sweep": Field(list, None, "a grid of axes, or a list of grids; 'label' names the cells"),
-    "metrics": Field(list, None, "metric names to keep, or 'all' (default)"),
-    "figures": Field(list, [], "the figures 'sass experiment plot' draws"),
-    "figures.name": Field(str, None, "lower-kebab-case file name"),
+    "metrics": Field(
+        list,
+        None,
+        "metric names to keep, or 'all' (default)",
+        nonempty=True,
+        example="or write 'all'",
+    ),
+    "figures": Field(
+        list,
+        [],
+        "the figures 'sass experiment plot' draws",
+        example="write - {name: ..., metrics: []}",
+    ),
+    "figures.name": Field(
+        str,
+        None,
+        "lower-kebab-case file name",
+        pattern=r"[a-z0-9][a-z0-9-]*",
+        required=True,
+        example="use lower-kebab-case",
+    ),
     "figures.title": Field(str, None, "default: the name"),
     "figures.kind": Field(str, "bar", "bar or table", choices=FIGURE_KINDS),
-    "figures.metrics": Field(list, None, "metrics shown (kept by the experiment)"),
+    "figures.metrics": Field(
+        list,
+        None,
+        "metrics shown (kept by the experiment)",
+        required=True,
+        nonempty=True,
+        example="list one",
+    ),
     "figures.x": Field(str, "label", "an axis of the sweep, or 'label'"),
     "figures.group": Field(str, None, "an axis: one bar colour per value (one metric only)"),
     "figures.ylabel": Field(str, "", "y axis label"),
-    "figures.legend": Field(dict, {}, "metric: legend text"),
+    "figures.legend": Field(dict, {}, "metric: legend text", example="write {energy.total: total}"),
 }
 
 
 def _keys(prefix: str, *, exclude: tuple[str, ...] = ()) -> set[str]:
-    depth = prefix.count(".") + 1 if prefix else 0
-    head = f"{prefix}." if prefix else ""
-    return {
-        k[len(head) :]
-        for k in FIELDS
-        if k.startswith(head) and k.count(".") == depth and k[len(head) :] not in exclude
-    }
+    return set(fields.section(prefix, FIELDS)) - set(exclude)
 
 
 _EXPERIMENT_KEYS = _keys("", exclude=("include",))
 _SUITE_KEYS = _keys("", exclude=("scenario", "sweep", "metrics", "figures"))
 _FIGURE_KEYS = _keys("figures")
-_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 
 Where = tuple[str | int, ...]
 
@@ -235,12 +277,9 @@ class _File:
                 )
         return value
 
-    def integer(self, value: Any, where: Where, lo: int, *, hi: int | None = None) -> int:
-        if isinstance(value, bool) or not isinstance(value, int) or value < lo:
-            raise self.fail(where, f"expected an integer >= {lo}, got {value!r}", f"write {lo}")
-        if hi is not None and value > hi:
-            raise self.fail(where, f"{value} is more than the limit", f"the limit is {hi}")
-        return value
+    def field(self, name: str, value: Any, where: Where) -> Any:
+        """``value`` checked against the row ``name`` of :data:`FIELDS` (absent: its default)."""
+        return fields.check(name, value, lambda p, fix: self.fail(where, p, fix), FIELDS)
 
     def resolve(self, name: str) -> Path:
         """A path in an experiment file: relative to the file, then to the project root."""
@@ -263,9 +302,10 @@ def load_suite(path: str | Path) -> Suite:
 
 
 def _format(f: _File, top: dict[str, Any]) -> None:
-    if top.get("format", FORMAT) != FORMAT:
+    version = f.field("format", top.get("format"), ("format",))
+    if version != FORMAT:
         raise f.fail(
-            ("format",), f"unknown format {top['format']!r}", f"this version reads format {FORMAT}"
+            ("format",), f"unknown format {version!r}", f"this version reads format {FORMAT}"
         )
 
 
@@ -273,11 +313,7 @@ def _suite(f: _File) -> Suite:
     top = f.mapping(f.data, (), _SUITE_KEYS)
     _format(f, top)
     name = _name(f, top, ("name",), f.path.stem)
-    include = top["include"]
-    if not isinstance(include, list) or not include:
-        raise f.fail(
-            ("include",), "expected a non-empty list of experiment files", "write [a.yaml]"
-        )
+    include = f.field("include", top["include"], ("include",))
     seeds = _seeds(f, top) if ("seeds" in top or "trials" in top) else None
     overrides = _overrides(f, top)
     experiments: list[Experiment] = []
@@ -294,13 +330,13 @@ def _suite(f: _File) -> Suite:
         if any(e.name == exp.name for e in experiments):
             raise f.fail(("include", i), f"two experiments are named '{exp.name}'", "rename one")
         experiments.append(exp)
-    return Suite(name, str(top.get("description", "")), str(f.path), tuple(experiments))
+    description = f.field("description", top.get("description"), ("description",))
+    return Suite(name, description, str(f.path), tuple(experiments))
 
 
 def _name(f: _File, top: dict[str, Any], where: Where, default: str) -> str:
-    name = top.get("name", default)
-    if not isinstance(name, str) or not _NAME.match(name):
-        raise f.fail(where, f"bad name {name!r}", "use letters, digits, '-', '_', '.', '+'")
+    """The experiment's name; a file name standing in for it is checked alike."""
+    name: str = f.field("name", top.get("name", default), where)
     return name
 
 
@@ -312,16 +348,16 @@ def _seeds(f: _File, top: dict[str, Any]) -> tuple[int, ...]:
             raise f.fail(("seeds",), "the seed list is empty", "list at least one seed")
         if len(spec) > limits.MAX_SEEDS:
             raise f.fail(("seeds",), f"{len(spec)} seeds", f"the limit is {limits.MAX_SEEDS} seeds")
-        seeds = tuple(f.integer(s, ("seeds", i), 0) for i, s in enumerate(spec))
+        seeds = tuple(f.field("seeds.start", s, ("seeds", i)) for i, s in enumerate(spec))
         if len(set(seeds)) != len(seeds):
             raise f.fail(("seeds",), "a seed is listed twice", "list each seed once")
     elif spec is not None:
-        m = f.mapping(spec, ("seeds",), {"start", "count"})
-        start = f.integer(m.get("start", 1), ("seeds", "start"), 0)
-        count = f.integer(m.get("count"), ("seeds", "count"), 1, hi=limits.MAX_SEEDS)
+        m = f.mapping(spec, ("seeds",), _keys("seeds"))
+        start = f.field("seeds.start", m.get("start"), ("seeds", "start"))
+        count = f.field("seeds.count", m.get("count"), ("seeds", "count"))
         seeds = tuple(range(start, start + count))
     if "trials" in top:
-        trials = f.integer(top["trials"], ("trials",), 1, hi=limits.MAX_SEEDS)
+        trials = f.field("trials", top["trials"], ("trials",))
         if seeds is None:
             seeds = tuple(range(1, trials + 1))
         elif len(seeds) != trials:
@@ -336,13 +372,7 @@ def _seeds(f: _File, top: dict[str, Any]) -> tuple[int, ...]:
 
 
 def _overrides(f: _File, top: dict[str, Any]) -> dict[str, Any]:
-    value = top.get("overrides", {})
-    if value is None:
-        return {}
-    if not isinstance(value, dict):
-        raise f.fail(
-            ("overrides",), "expected a mapping of scenario fields", "write tick_limit: 500"
-        )
+    value: dict[str, Any] = f.field("overrides", top.get("overrides"), ("overrides",))
     return value
 
 
@@ -375,14 +405,12 @@ def _experiment(
             f"{n_cells} cells x {n_seeds} seeds = {n_cells * n_seeds} trials",
             f"the limit is {limits.MAX_TRIALS} trials",
         )
-    base = top.get("scenario")
-    if base is not None and not isinstance(base, str):
-        raise f.fail(("scenario",), f"expected a scenario file name, got {base!r}", "write a path")
+    base = f.field("scenario", top.get("scenario"), ("scenario",))
     cells, used = _cells(f, grids, base, over, seeds or own_seeds)
     figures = _figures(f, top.get("figures"), metrics, used)
     return Experiment(
         name=name,
-        description=str(top.get("description", "")),
+        description=f.field("description", top.get("description"), ("description",)),
         path=str(f.path),
         seeds=seeds or own_seeds,
         metrics=metrics,
@@ -395,8 +423,7 @@ def _experiment(
 def _metrics(f: _File, spec: Any) -> tuple[str, ...]:
     if spec is None or spec == "all":
         return tuple(METRICS)
-    if not isinstance(spec, list) or not spec:
-        raise f.fail(("metrics",), "expected a non-empty list of metric names", "or write 'all'")
+    spec = f.field("metrics", spec, ("metrics",))
     for i, m in enumerate(spec):
         if not isinstance(m, str):
             raise f.fail(("metrics", i), "expected a metric name", "write e.g. energy.total")
@@ -643,29 +670,19 @@ def _shown_path(target: Path) -> str:
 def _figures(
     f: _File, spec: Any, metrics: tuple[str, ...], axes: tuple[str, ...]
 ) -> tuple[Figure, ...]:
-    if spec is None:
-        return ()
-    if not isinstance(spec, list):
-        raise f.fail(("figures",), "expected a list of figures", "write - {name: ..., metrics: []}")
+    spec = f.field("figures", spec, ("figures",))
     out: list[Figure] = []
     for i, item in enumerate(spec):
         where: Where = ("figures", i)
         m = f.mapping(item, where, _FIGURE_KEYS)
-        name = m.get("name")
-        if not isinstance(name, str) or not re.match(r"^[a-z0-9][a-z0-9-]*$", name):
-            raise f.fail((*where, "name"), f"bad figure name {name!r}", "use lower-kebab-case")
+
+        def get(key: str, m: dict[str, Any] = m, where: Where = where) -> Any:
+            return f.field(f"figures.{key}", m.get(key), (*where, key))
+
+        name = get("name")
         if any(fig.name == name for fig in out):
             raise f.fail((*where, "name"), f"two figures are named '{name}'", "rename one")
-        kind = m.get("kind", "bar")
-        if kind not in FIGURE_KINDS:
-            raise f.fail(
-                (*where, "kind"),
-                f"unknown figure kind {kind!r}",
-                did_you_mean(str(kind), FIGURE_KINDS),
-            )
-        wanted = m.get("metrics")
-        if not isinstance(wanted, list) or not wanted:
-            raise f.fail((*where, "metrics"), "expected a non-empty list of metrics", "list one")
+        wanted = get("metrics")
         for j, name_j in enumerate(wanted):
             if name_j not in METRICS:
                 raise f.fail(
@@ -679,14 +696,14 @@ def _figures(
                     f"metric '{name_j}' is not kept by this experiment",
                     "add it to 'metrics'",
                 )
-        x = m.get("x", "label")
+        x = get("x")
         if x != "label" and x not in axes:
             raise f.fail(
                 (*where, "x"),
                 f"'{x}' is not an axis of this sweep",
                 did_you_mean(str(x), ["label", *axes]),
             )
-        group = m.get("group")
+        group = get("group")
         if group is not None:
             if group not in axes:
                 raise f.fail(
@@ -696,20 +713,16 @@ def _figures(
                 )
             if len(wanted) != 1:
                 raise f.fail((*where, "group"), "a grouped figure shows one metric", "split it")
-        legend = m.get("legend", {})
-        if not isinstance(legend, dict):
-            raise f.fail(
-                (*where, "legend"), "expected a mapping metric: text", "write {energy.total: total}"
-            )
+        legend = get("legend")
         out.append(
             Figure(
                 name=name,
-                title=str(m.get("title", name)),
-                kind=kind,
+                title=get("title") or name,
+                kind=get("kind"),
                 metrics=tuple(wanted),
                 x=x,
                 group=group,
-                ylabel=str(m.get("ylabel", "")),
+                ylabel=get("ylabel"),
                 legend={str(k): str(v) for k, v in legend.items()},
             )
         )

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from collections.abc import Callable
 from typing import Any
 
@@ -21,7 +22,13 @@ from ..negotiation import LAWS
 
 @dataclasses.dataclass(frozen=True)
 class Field:
-    """One field: ``lo``/``hi`` bound numbers (``open`` excludes them), ``choices`` words."""
+    """One field: ``lo``/``hi`` bound numbers (``open`` excludes them), ``choices`` words.
+
+    ``limit``: ``hi`` is a safety limit (:mod:`sass_bt.limits`), not part of the meaning,
+    and a value over it says so. ``pattern``: a regular expression that a text value
+    matches in full. ``required``: absent is an error. ``nonempty``: an empty list or
+    mapping is an error. ``example``: the fix shown for a value of the wrong shape.
+    """
 
     type: type
     default: Any
@@ -31,10 +38,15 @@ class Field:
     lo_open: bool = False
     hi_open: bool = False
     choices: tuple[str, ...] = ()
+    limit: bool = False
+    pattern: str | None = None
+    required: bool = False
+    nonempty: bool = False
+    example: str = ""
 
     def range_text(self) -> str:
         """``in (0, 100]``, ``>= 1``: the values the field takes."""
-        lo, hi = self.lo, self.hi
+        lo, hi = self.lo, None if self.limit else self.hi
         if lo is not None and hi is not None:
             return f"in {'(' if self.lo_open else '['}{lo:g}, {hi:g}{')' if self.hi_open else ']'}"
         if lo is not None:
@@ -155,25 +167,31 @@ SCENARIO: dict[str, Field] = {
 }
 
 
-def section(prefix: str) -> tuple[str, ...]:
+Table = dict[str, Field]
+
+
+def section(prefix: str, table: Table = SCENARIO) -> tuple[str, ...]:
     """The field names directly under ``prefix`` (``""`` for the top level)."""
     depth = prefix.count(".") + 1 if prefix else 0
     head = f"{prefix}." if prefix else ""
     return tuple(
-        name[len(head) :] for name in SCENARIO if name.startswith(head) and name.count(".") == depth
+        name[len(head) :] for name in table if name.startswith(head) and name.count(".") == depth
     )
 
 
 Fail = Callable[[str, str], Exception]
 
 
-def check(name: str, value: Any, fail: Fail) -> Any:
-    """``value`` checked against the row ``name`` (absent: its default); numbers converted.
+def check(name: str, value: Any, fail: Fail, table: Table = SCENARIO) -> Any:
+    """``value`` checked against the row ``name`` of ``table`` (absent: its default);
+    numbers converted. The one checker of every file kind's field table.
 
     Words where numbers belong, NaN, infinities and out-of-range values are ``fail(problem,
     fix)``; the type is checked before anything is converted."""
-    spec = SCENARIO[name]
+    spec = table[name]
     if value is None:
+        if spec.required:
+            return _missing(spec, fail)
         return spec.default
     if spec.type in (int, float):
         return _number(spec, value, fail)
@@ -182,13 +200,26 @@ def check(name: str, value: Any, fail: Fail) -> Any:
             if not isinstance(value, str) or value not in spec.choices:
                 raise fail(f"unknown value {value!r}", did_you_mean(str(value), spec.choices))
             return value
+        if spec.pattern is not None:
+            if not isinstance(value, str) or re.fullmatch(spec.pattern, value) is None:
+                raise fail(f"bad value {value!r}", spec.example or spec.doc)
+            return value
         if isinstance(value, (dict, list)):
             raise fail(f"expected text, got {type(value).__name__}", "write a plain value")
         return str(value)
+    want = "a mapping" if spec.type is dict else "a list"
     if not isinstance(value, spec.type):
-        want = "a mapping" if spec.type is dict else "a list"
-        raise fail(f"expected {want}, got {type(value).__name__}", spec.doc)
+        raise fail(f"expected {want}, got {type(value).__name__}", spec.example or spec.doc)
+    if spec.nonempty and not value:
+        raise fail(f"expected a non-empty {want[2:]}", spec.example or spec.doc)
     return value
+
+
+def _missing(spec: Field, fail: Fail) -> Any:
+    if spec.type in (int, float):
+        kind = "an integer" if spec.type is int else "a number"
+        raise fail(f"expected {kind} {spec.range_text()}, got nothing", spec.example or spec.doc)
+    raise fail("missing", spec.example or spec.doc)
 
 
 def _number(spec: Field, value: Any, fail: Fail) -> Any:
@@ -205,6 +236,8 @@ def _number(spec: Field, value: Any, fail: Fail) -> Any:
     lo, hi = spec.lo, spec.hi
     bad_lo = lo is not None and (value <= lo if spec.lo_open else value < lo)
     bad_hi = hi is not None and (value >= hi if spec.hi_open else value > hi)
+    if bad_hi and spec.limit and not bad_lo:
+        raise fail(f"{value!r} is over the limit", f"the limit is {hi:g}")
     if bad_lo or bad_hi:
         raise fail(f"{value!r} is out of range", f"use a value {spec.range_text()}")
     return int(value) if integer else float(value)
