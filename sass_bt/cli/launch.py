@@ -13,11 +13,12 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import SassError
+from ..negotiation import LAWS
 
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", help="scenario YAML file (the same file in every process)")
-    p.add_argument("--law", help="priority law: Low_E, High_E, T+Low_E, T+High_E")
+    p.add_argument("--law", help=f"priority law: {', '.join(LAWS)}")
     p.add_argument("--seed", type=int, help="override the scenario's seed")
     p.add_argument("--planner", action="append", metavar="KIND=NAME", help="swap a planner")
     p.add_argument("--tree", help="tree YAML file (default: the scenario's)")

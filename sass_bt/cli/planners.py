@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import PlannerError, SassError
+from ..negotiation import LAWS
 from ..planning import registry
 from ..planning.api import KINDS
 
@@ -496,7 +497,7 @@ def register(subparsers: Any) -> None:
     )
     cmp.add_argument("--seeds", type=int, default=10, help="number of seeds (default 10)")
     cmp.add_argument("--seed", type=int, help="first seed (default: the scenario's)")
-    cmp.add_argument("--law", help="priority law for both sides: Low_E, High_E, T+Low_E, T+High_E")
+    cmp.add_argument("--law", help=f"priority law for both sides: {', '.join(LAWS)}")
     cmp.add_argument(
         "--tree",
         help="tree file, YAML or BT.CPP XML, from the current directory (default: the scenario's)",
