@@ -126,3 +126,15 @@ def test_api_debug_blackboard() -> None:
     assert len(checked.blackboard_activity) > 1000
     assert np.array_equal(fast.trace.positions, checked.trace.positions)
     assert fast.summary == checked.summary
+
+
+def test_debug_blackboard_is_refused_where_the_trees_run_elsewhere(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    argv = ["run", str(SCENARIO), "--runtime", "zenoh", "--debug-blackboard", "--quiet"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (
+        "sass: error: --debug-blackboard watches the trees of this process (run it with the "
+        "simulator runtime (the default))"
+    )

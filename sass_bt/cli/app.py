@@ -131,6 +131,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.runtime == "zenoh":
         from .launch import run_zenoh
 
+        if args.debug_blackboard:
+            raise SassError(
+                "--debug-blackboard watches the trees of this process",
+                fix="run it with the simulator runtime (the default)",
+            )
+
         return run_zenoh(args)
     from .. import outputs
     from ..sim.simulation import Simulation
