@@ -11,6 +11,7 @@ from __future__ import annotations
 import bisect
 import dataclasses
 from collections import defaultdict
+from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
@@ -55,16 +56,10 @@ class Medium:
         w = self.world
         for topic in sorted(self._posts):
             posts = self._posts[topic]
-            idx = np.array(sorted(k for k in posts if w.alive[k]), dtype=np.int64)
-            if len(idx) == 0:
+            taking_part = self.participants(posts, next(iter(posts.values()))[1])
+            if taking_part is None:
                 continue
-            reach = next(iter(posts.values()))[1]
-            ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
-            adj = unit_disk_graph(w.position[idx], ranges)
-            if reach is None:
-                idx, adj, relays = self.with_relays(idx, adj)
-            else:
-                relays = np.zeros(len(idx), dtype=bool)
+            idx, adj, relays = taking_part
             res = dcm(
                 adj,
                 loss=self.settings.loss,
@@ -107,6 +102,22 @@ class Medium:
                 delivered.add(k)
         self._posts.clear()
         return delivered
+
+    def participants(
+        self, posters: Iterable[int], reach: float | None
+    ) -> tuple[np.ndarray, Any, np.ndarray] | None:
+        """Who takes part in one topic's exchange: the live ``posters`` (plus relays when
+        ``reach`` does not cap the links), the graph between them, and which are relays;
+        ``None`` when no poster is alive. The runtime's world asks the same question."""
+        w = self.world
+        idx = np.array(sorted(k for k in posters if w.alive[k]), dtype=np.int64)
+        if len(idx) == 0:
+            return None
+        ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
+        adj = unit_disk_graph(w.position[idx], ranges)
+        if reach is None:
+            return self.with_relays(idx, adj)
+        return idx, adj, np.zeros(len(idx), dtype=bool)
 
     def with_relays(self, idx: np.ndarray, adj: Any) -> tuple[np.ndarray, Any, np.ndarray]:
         """Let robots outside an exchange relay it when its participants cannot hear each

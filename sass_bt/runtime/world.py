@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ..comm.graph import as_adjacency, components, unit_disk_graph
+from ..comm.graph import as_adjacency, components
 from ..scenario.schema import Scenario
 from ..sim.simulation import RunResult, Simulation
 from . import keys
@@ -247,16 +247,10 @@ class WorldNode:
         plans = []
         for topic in sorted(posts):
             p = posts[topic]
-            idx = np.array(sorted(k for k in p if w.alive[k]), dtype=np.int64)
-            if len(idx) == 0:
+            taking_part = sim.medium.participants(p, p[min(p)])
+            if taking_part is None:
                 continue
-            reach = p[min(p)]
-            ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
-            adj = unit_disk_graph(w.position[idx], ranges)
-            if reach is None:
-                idx, adj, relays = sim.medium.with_relays(idx, adj)
-            else:
-                relays = np.zeros(len(idx), dtype=bool)
+            idx, adj, relays = taking_part
             adj = as_adjacency(adj)
             labels = components(adj, symmetric=True)
             sizes = np.bincount(labels)
