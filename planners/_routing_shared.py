@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import difflib
 import math
+from collections import OrderedDict
 from collections.abc import Iterable
 from typing import Any
 
@@ -94,6 +95,50 @@ def geodesic_target(
         resolution=resolution or max(radius / 2.0, 1.0),
         tol=clearance,
     )
+    return goal if waypoint is None else waypoint
+
+
+FIELDS_KEPT = 128
+"""Cost-to-go fields a planner keeps (least recently used dropped first)."""
+
+
+def field_target(
+    fields: OrderedDict[tuple, geometry.CostField],
+    here: np.ndarray,
+    goal: np.ndarray,
+    radius: float,
+    centers: np.ndarray,
+    radii: np.ndarray,
+    *,
+    clearance: float,
+    resolution: float | None,
+) -> np.ndarray:
+    """:func:`geodesic_target` read off a cost-to-go field shared per goal and disc set.
+
+    The field is computed once for a goal and a set of static discs, and reused by every
+    agent and tick with the same goal and discs; a start outside its grid falls back to the
+    search of its own.
+    """
+    grown = radii + radius + clearance
+    if len(centers) == 0 or np.all(
+        geometry.segment_distances(here, goal, centers)[0] >= grown - clearance
+    ):
+        return goal
+    h = float(resolution or max(radius / 2.0, 1.0))
+    key = (goal.tobytes(), centers.tobytes(), grown.tobytes(), h)
+    field = fields.get(key)
+    if field is None:
+        field = fields[key] = geometry.CostField(goal, centers, grown, resolution=h, tol=clearance)
+        if len(fields) > FIELDS_KEPT:
+            fields.popitem(last=False)
+    else:
+        fields.move_to_end(key)
+    if field.covers(here):
+        waypoint = field.waypoint(here)
+    else:
+        waypoint = geometry.waypoint_around_discs(
+            here, goal, centers, grown, resolution=h, tol=clearance
+        )
     return goal if waypoint is None else waypoint
 
 

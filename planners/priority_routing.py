@@ -25,6 +25,7 @@ Two additions keep the set from locking up where the paper's plain rule does:
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from typing import Any, ClassVar
 
 import numpy as np
@@ -190,7 +191,9 @@ class PriorityRouting:
         """Where to steer: the goal, or the next corner of the way around the static discs."""
         if not self.geodesic:
             return goal
-        return shared.geodesic_target(
+        fields = self.__dict__.setdefault("_fields", OrderedDict())
+        return shared.field_target(
+            fields,
             position,
             goal,
             radius,

@@ -423,3 +423,160 @@ def step_is_clear(
         if np.any(np.asarray(gap) < rad + radius + margin):
             return False
     return True
+
+
+# --------------------------------------------------------------------------- cost-to-go fields
+
+
+class CostField:
+    """Cost-to-go to one goal on a grid around a set of static discs (one Dijkstra).
+
+    Built from the goal and the discs alone, so every robot steering for that goal past those
+    discs shares it, tick after tick, until a disc takes or leaves its place (a new set of
+    discs is a new field). :meth:`waypoint` answers what :func:`waypoint_around_discs` does
+    for any start inside the grid.
+    """
+
+    def __init__(
+        self,
+        goal: ArrayLike,
+        centers: ArrayLike,
+        radii: ArrayLike,
+        *,
+        resolution: float,
+        max_cells: int = 250_000,
+        tol: float = 1e-6,
+    ) -> None:
+        g = np.asarray(goal, dtype=float).reshape(2)
+        c = np.asarray(centers, dtype=float).reshape(-1, 2)
+        r = np.broadcast_to(np.asarray(radii, dtype=float), (len(c),)).copy()
+        h = float(resolution)
+        if not h > 0.0:
+            raise ValueError(f"resolution must be > 0, got {resolution!r}")
+        self.goal, self.centers, self.radii, self.tol = g, c, r, tol
+        pad = 2.0 * h
+        lo = np.minimum(g - pad, (c - r[:, None]).min(axis=0) - pad) if len(c) else g - pad
+        hi = np.maximum(g + pad, (c + r[:, None]).max(axis=0) + pad) if len(c) else g + pad
+        cells = float(np.prod((hi - lo) / h + 1.0))
+        if cells > max_cells:
+            h *= float(np.sqrt(cells / max_cells))
+        self.h = h
+        i_lo = np.floor((lo - g) / h).astype(int)
+        i_hi = np.ceil((hi - g) / h).astype(int)
+        nx, ny = int(i_hi[0] - i_lo[0] + 1), int(i_hi[1] - i_lo[1] + 1)
+        self.nx, self.ny = nx, ny
+        self.xs = g[0] + h * np.arange(i_lo[0], i_hi[0] + 1)
+        self.ys = g[1] + h * np.arange(i_lo[1], i_hi[1] + 1)
+        free = _free_cells(self.xs, self.ys, c, r)
+        self.goal_node = int(-i_lo[1] * nx - i_lo[0])
+        self.reachable = bool(free.flat[self.goal_node])
+        self.cost = np.full(nx * ny, np.inf)
+        self.pred = np.full(nx * ny, -9999, dtype=np.int32)
+        if self.reachable:
+            graph = _grid_graph(free, h)
+            self.cost, self.pred = dijkstra(
+                graph, directed=False, indices=self.goal_node, return_predecessors=True
+            )
+
+    def covers(self, start: ArrayLike) -> bool:
+        """Whether ``start`` lies inside the grid, two cells from its edge."""
+        a = np.asarray(start, dtype=float).reshape(2)
+        margin = 2.0 * self.h
+        return bool(
+            self.xs[0] + margin <= a[0] <= self.xs[-1] - margin
+            and self.ys[0] + margin <= a[1] <= self.ys[-1] - margin
+        )
+
+    def waypoint(self, start: ArrayLike) -> FloatArray | None:
+        """The farthest point of the field's shortest path from ``start`` that it sees."""
+        a = np.asarray(start, dtype=float).reshape(2)
+        g, c, r = self.goal, self.centers, self.radii
+        if len(c) == 0 or np.all(segment_distances(a, g, c)[0] >= r - self.tol):
+            return g
+        if not self.reachable:
+            return None
+        return _follow(
+            a, g, c, r, self.xs, self.ys, self.h, self.cost, self.pred, self.goal_node, self.tol
+        )
+
+
+def _free_cells(xs: FloatArray, ys: FloatArray, c: FloatArray, r: FloatArray) -> NDArray[np.bool_]:
+    """Grid nodes outside every disc."""
+    free = np.ones((len(ys), len(xs)), dtype=bool)
+    for (cx, cy), cr in zip(c, r, strict=True):
+        x0, x1 = np.searchsorted(xs, (cx - cr, cx + cr))
+        y0, y1 = np.searchsorted(ys, (cy - cr, cy + cr))
+        dx = xs[x0:x1] - cx
+        dy = ys[y0:y1] - cy
+        free[y0:y1, x0:x1] &= dy[:, None] ** 2 + dx[None, :] ** 2 >= cr * cr
+    return free
+
+
+def _grid_graph(free: NDArray[np.bool_], h: float) -> object:
+    """The 8-connected graph of the free grid nodes, edges weighted by their length."""
+    ny, nx = free.shape
+    index = np.arange(nx * ny).reshape(ny, nx)
+    rows: list[IntArray] = []
+    cols: list[IntArray] = []
+    weights: list[FloatArray] = []
+    for (sy, sx), w in (
+        ((0, 1), h),
+        ((1, 0), h),
+        ((1, 1), h * np.sqrt(2)),
+        ((1, -1), h * np.sqrt(2)),
+    ):
+        ya, yb = slice(0, ny - sy), slice(sy, ny)
+        xa, xb = (
+            (slice(0, nx - sx), slice(sx, nx)) if sx >= 0 else (slice(-sx, nx), slice(0, nx + sx))
+        )
+        both = free[ya, xa] & free[yb, xb]
+        rows.append(index[ya, xa][both])
+        cols.append(index[yb, xb][both])
+        weights.append(np.full(int(both.sum()), w))
+    return coo_matrix(
+        (np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
+        shape=(nx * ny, nx * ny),
+    ).tocsr()
+
+
+def _follow(
+    a: FloatArray,
+    g: FloatArray,
+    c: FloatArray,
+    r: FloatArray,
+    xs: FloatArray,
+    ys: FloatArray,
+    h: float,
+    cost: FloatArray,
+    pred: NDArray[np.integer],
+    goal_node: int,
+    tol: float,
+) -> FloatArray | None:
+    """Enter the grid near ``a`` where it sees a node, follow the path, pull the string."""
+    nx, ny = len(xs), len(ys)
+    index = np.arange(nx * ny).reshape(ny, nx)
+    ix = np.clip(np.round((a[0] - xs[0]) / h).astype(int) + np.arange(-2, 3), 0, nx - 1)
+    iy = np.clip(np.round((a[1] - ys[0]) / h).astype(int) + np.arange(-2, 3), 0, ny - 1)
+    near = np.unique(index[np.ix_(iy, ix)].ravel())
+    near = near[np.isfinite(cost[near])]
+    if len(near) == 0:
+        return None
+    points = np.column_stack((xs[near % nx], ys[near // nx]))
+    seen = np.all(segment_distances(a, points, c) >= r - tol, axis=1)
+    if not seen.any():
+        return None
+    near, points = near[seen], points[seen]
+    total = np.hypot(*(points - a).T) + cost[near]
+    node = int(near[np.argmin(total)])
+    path = [node]
+    while path[-1] != goal_node:
+        path.append(int(pred[path[-1]]))
+    nodes = np.asarray(path)
+    vertices = np.column_stack((xs[nodes % nx], ys[nodes // nx]))
+    vertices[-1] = g
+    clear = np.all(segment_distances(a, vertices, c) >= r - tol, axis=1)
+    blocked = np.flatnonzero(~clear)
+    last = len(vertices) - 1 if len(blocked) == 0 else max(int(blocked[0]) - 1, 0)
+    if np.hypot(*(vertices[last] - a)) < 1e-9 and last + 1 < len(vertices):
+        last += 1
+    return vertices[last]
