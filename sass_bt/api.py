@@ -199,6 +199,14 @@ def run(
             seed=seed,
             planners=dict(planners) if planners else None,
         )
+        if planners:  # parameters the file wrote for the planner swapped out: say so
+            import warnings
+
+            from .cli.common import dropped_params_notes
+
+            via = "planner_params={{'{kind}': {{NAME: VALUE}}}}"
+            for note in dropped_params_notes(str(scenario), loaded, dict(planners), via=via):
+                warnings.warn(note.replace("--planner ", "planners: "), stacklevel=2)
         if planner_params:
             loaded = with_planner_params(loaded, planner_params, source="planner_params")
     activity: tuple[Any, ...] = ()

@@ -194,3 +194,11 @@ def test_compare_takes_the_tree_from_the_current_directory(
     assert "runs completed" in capsys.readouterr().out
     assert cli.main([*argv, "--quiet", "--tree", "missing.yaml"]) == 2
     assert "'missing.yaml': file not found" in _one_error(capsys)
+
+
+def test_the_python_api_warns_of_the_dropped_parameters(tiny: Path) -> None:
+    import sass_bt
+
+    with pytest.warns(UserWarning, match=r"planner_params\.formation \(L\) are for 'cata-u'"):
+        result = sass_bt.run(tiny, planners={"formation": "distance-matrix"})
+    assert result.summary["planners"]["formation"] == "distance-matrix"

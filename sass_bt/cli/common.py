@@ -22,11 +22,13 @@ def _planner_overrides(values: Sequence[str] | None) -> dict[str, str]:
     return out
 
 
-def dropped_params_notes(path: str, scenario: Any, swaps: dict[str, str]) -> list[str]:
+def dropped_params_notes(
+    path: str, scenario: Any, swaps: dict[str, str], *, via: str = "--param {kind}.NAME=VALUE"
+) -> list[str]:
     """One line per planner swapped on the command line that runs without the parameters
     the scenario file gives its kind: the loader drops them, as they were written for the
     planner the file names and this one does not take them (``scenario`` is the loaded,
-    swapped scenario)."""
+    swapped scenario; ``via`` says how to give parameters instead)."""
     from ..scenario.schema import DEFAULT_PLANNERS
     from ..yamlio import load_yaml
 
@@ -44,7 +46,7 @@ def dropped_params_notes(path: str, scenario: Any, swaps: dict[str, str]) -> lis
             notes.append(
                 f"--planner {kind}={name}: the scenario's planner_params.{kind} ({names}) are "
                 f"for '{file_planners.get(kind)}' and are not used (give parameters of "
-                f"'{name}' with --param {kind}.NAME=VALUE)"
+                f"'{name}' with {via.format(kind=kind)})"
             )
     return notes
 
