@@ -64,7 +64,9 @@ clean:
 	rm -rf $(VENV) runs
 
 # The paper's evaluation: every experiment of SPEC §7, its figures and the report.
+PAPER_OUT ?= docs/results
+
 paper: $(STAMP)
-	$(BIN)/sass experiment run scenarios/experiments/paper.yaml --out docs/results
-	$(BIN)/sass experiment plot docs/results
-	$(BIN)/sass experiment report docs/results
+	$(BIN)/sass experiment run scenarios/experiments/paper.yaml --out $(PAPER_OUT)
+	$(BIN)/sass experiment plot $(PAPER_OUT)
+	$(BIN)/sass experiment report $(PAPER_OUT)

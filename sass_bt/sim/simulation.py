@@ -52,6 +52,27 @@ class RobotTree(py_trees.trees.BehaviourTree):
         self.count += 1
 
 
+_TREE_DOCS: dict[tuple[str, int, int], Any] = {}
+"""Tree documents already loaded and checked in this process, by path and file stamp."""
+
+
+def _tree_document(path: str | Path) -> Any:
+    """``load_tree_file(path)``, parsed and checked once per process while the file is
+    unchanged: a sweep builds one simulation per trial from the same tree file."""
+    try:
+        stat = Path(path).stat()
+    except OSError:
+        return load_tree_file(path)  # its own message names the missing file
+    key = (str(Path(path).resolve()), stat.st_mtime_ns, stat.st_size)
+    doc = _TREE_DOCS.get(key)
+    if doc is None:
+        doc = load_tree_file(path)
+        if len(_TREE_DOCS) >= 64:
+            _TREE_DOCS.clear()
+        _TREE_DOCS[key] = doc
+    return doc
+
+
 @dataclasses.dataclass
 class RunResult:
     scenario: Scenario
@@ -85,7 +106,7 @@ class Simulation:
         self.task_rank: dict[int, int] = {}
         self._task_infos: tuple[TaskInfo, ...] = ()
         tree_path = resolve_path(str(tree or scenario.tree), scenario.path)
-        self.tree_doc = load_tree_file(tree_path)
+        self.tree_doc = _tree_document(tree_path)
         # py_trees' blackboard is one per process: each run keeps its keys apart.
         self.namespace = f"/sim_{uuid.uuid4().hex[:12]}"
         n = self.world.n

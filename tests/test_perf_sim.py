@@ -1,4 +1,4 @@
-"""The simulator's fleet-wide neighbour lists answer ``static_near`` as one query per call did."""
+"""The simulator's shared services answer as the per-call ones did: neighbours, tree files."""
 
 from __future__ import annotations
 
@@ -77,3 +77,16 @@ def test_neighbour_lists_follow_the_robots_from_tick_to_tick() -> None:
         w = sim.world
         here = (float(w.position[3, 0]), float(w.position[3, 1]))
         assert sim.static_near((here,), 41.0, 3) == _reference(sim, (here,), 41.0, 3)
+
+
+def test_a_tree_file_is_parsed_once_until_it_changes(tmp_path: Path) -> None:
+    from sass_bt.sim import simulation
+
+    tree = tmp_path / "tree.yaml"
+    tree.write_text((ROOT / "trees" / "sass.yaml").read_text(encoding="utf-8"), encoding="utf-8")
+    first = simulation._tree_document(tree)
+    assert simulation._tree_document(tree) is first
+    # An edited file (another size) is read again.
+    tree.write_text(tree.read_text(encoding="utf-8") + "\n# edited\n", encoding="utf-8")
+    again = simulation._tree_document(tree)
+    assert again is not first and again == first
