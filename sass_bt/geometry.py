@@ -95,6 +95,12 @@ def _candidate_pairs(positions: FloatArray, reach: float) -> IntArray:
     return pairs[order]
 
 
+def candidate_pairs(positions: ArrayLike, reach: float) -> IntArray:
+    """Pairs ``i < j`` whose centres lie within ``reach`` (a hair more), sorted
+    lexicographically: the order of ``np.triu_indices`` restricted to them."""
+    return _candidate_pairs(_points(positions, "positions"), reach)
+
+
 def potential_conflicts(
     positions: ArrayLike, steps: ArrayLike, radii: ArrayLike, margin: float = 0.0
 ) -> IntArray:

@@ -379,6 +379,10 @@ def step_rectangles(
     return centre, axis, half
 
 
+_KD_PAIRS_ABOVE = 64
+"""Above this many rectangles their candidate pairs come from a k-d tree, not every pair."""
+
+
 def rectangle_pairs(
     positions: NDArray[np.float64], steps: NDArray[np.float64], radii: NDArray[np.float64]
 ) -> NDArray[np.intp]:
@@ -387,8 +391,12 @@ def rectangle_pairs(
     n = len(centre)
     if n < 2:
         return np.empty((0, 2), dtype=np.intp)
-    i, j = np.triu_indices(n, k=1)
     reach = np.hypot(half[:, 0], half[:, 1])
+    if n > _KD_PAIRS_ABOVE:  # a k-d tree's candidates: a superset of the near pairs, in order
+        candidates = geometry.candidate_pairs(centre, 2.0 * float(reach.max()))
+        i, j = candidates[:, 0], candidates[:, 1]
+    else:
+        i, j = np.triu_indices(n, k=1)
     d = centre[j] - centre[i]
     near = np.hypot(d[:, 0], d[:, 1]) <= reach[i] + reach[j]
     i, j, d = i[near], j[near], d[near]

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -90,3 +91,23 @@ def test_a_tree_file_is_parsed_once_until_it_changes(tmp_path: Path) -> None:
     tree.write_text(tree.read_text(encoding="utf-8") + "\n# edited\n", encoding="utf-8")
     again = simulation._tree_document(tree)
     assert again is not first and again == first
+
+
+@settings(max_examples=60, deadline=None)
+@given(n=st.integers(60, 260), seed=st.integers(0, 2**16), spread=st.sampled_from([50.0, 400.0]))
+def test_rectangle_pairs_from_a_kd_tree_are_the_pairs_of_every_pair(
+    n: int, seed: int, spread: float
+) -> None:
+    monkeypatch = pytest.MonkeyPatch()
+    from sass_bt import negotiation
+
+    rng = np.random.default_rng(seed)
+    pos = rng.uniform(0.0, spread, (n, 2))
+    step = rng.normal(0.0, 6.0, (n, 2)) * (rng.random(n) < 0.7)[:, None]
+    rad = rng.uniform(5.0, 12.0, n)
+    got = negotiation.rectangle_pairs(pos, step, rad)
+    # Every pair tested, as below the k-d tree's threshold.
+    monkeypatch.setattr(negotiation, "_KD_PAIRS_ABOVE", 10**9)
+    want = negotiation.rectangle_pairs(pos, step, rad)
+    monkeypatch.undo()
+    assert got.tolist() == want.tolist()
