@@ -285,3 +285,23 @@ def test_a_trial_shared_by_two_experiments_runs_once_and_shows_in_both(tmp_path:
         assert {k: v for k, v in a.items() if k != "experiment"} == {
             k: v for k, v in b.items() if k != "experiment"
         }
+
+
+def test_law_order_compares_our_ranking_with_the_papers(monkeypatch: pytest.MonkeyPatch) -> None:
+    from sass_bt.experiments import report
+
+    # Ours: the paper's 1+1+1 means reversed, so the order is the paper's backwards.
+    paper = {
+        law: mean
+        for style, law, conflict, _, _, mean in report.PAPER_TABLE_II
+        if style == "1+1+1" and conflict
+    }
+    reversed_means = dict(
+        zip(sorted(paper, key=paper.get), sorted(paper.values(), reverse=True), strict=True)
+    )
+    monkeypatch.setattr(report, "_find_style", lambda res, stem, law, conflict: {"law": law})
+    monkeypatch.setattr(report, "_mean", lambda res, exp, axes, metric: reversed_means[axes["law"]])
+    (line,) = [x for x in report._law_order(None) if x]  # type: ignore[arg-type]
+    assert "Kendall τ = -1.00 over 4 laws" in line
+    assert "paper Low_E < T+Low_E < T+High_E < High_E" in line
+    assert "ours High_E < T+High_E < T+Low_E < Low_E" in line

@@ -742,7 +742,38 @@ def _table_ii(res: Results) -> list[str]:
             + (", ".join(far) or "no row")
             + ".",
         ]
+    lines += _law_order(res)
     return lines
+
+
+def _law_order(res: Results) -> list[str]:
+    """Do our runs rank the laws as the authors' Table II does (1+1+1, with conflicts)?"""
+    paper: dict[str, float] = {}
+    ours: dict[str, float] = {}
+    for style, law, conflict, _, _, mean in PAPER_TABLE_II:
+        if style != "1+1+1" or not conflict:
+            continue
+        our_mean = _mean(
+            res, "dynamic", _find_style(res, "dynamic-1-1-1", law, True), "consumed.mean"
+        )
+        if our_mean is not None:
+            paper[law], ours[law] = mean, our_mean
+    if len(paper) < 3:
+        return []
+    from scipy.stats import kendalltau
+
+    laws = sorted(paper)
+    tau = float(kendalltau([paper[k] for k in laws], [ours[k] for k in laws]).statistic)
+
+    def order(values: dict[str, float]) -> str:
+        return " < ".join(sorted(values, key=lambda k: (values[k], k)))
+
+    return [
+        "",
+        "Order of the laws by mean consumption per robot (1+1+1, with conflict handling): "
+        f"paper {order(paper)}; ours {order(ours)}; Kendall τ = {tau:+.2f} "
+        f"over {len(laws)} laws (+1: the same order, −1: reversed).",
+    ]
 
 
 def _experiment_tables(res: Results) -> list[str]:
