@@ -131,6 +131,7 @@ def bare_tree_comparison(repeats: int = 5000) -> dict:
     import py_trees
     from py_trees.behaviours import Failure, Running, Success
 
+    from sass_bt.behaviours import lean
     from sass_bt.scenario.schema import load_scenario
     from sass_bt.sim.simulation import Simulation
     from sass_bt.trees import load_tree_file
@@ -138,24 +139,22 @@ def bare_tree_comparison(repeats: int = 5000) -> dict:
     doc = load_tree_file(ROOT / "trees" / "sass.yaml")
     statuses = {"at_goal": Failure, "perform_task": Running}
 
-    def bare(spec: Any, trees: Any) -> Any:
+    def bare(spec: Any, trees: Any, twin: Any) -> Any:
         if spec.type == "SubTree":
-            return bare(
-                trees[spec.tree].root if hasattr(trees[spec.tree], "root") else trees[spec.tree],
-                trees,
-            )
-        kids = [bare(c, trees) for c in spec.children]
+            sub = trees[spec.tree]
+            return bare(sub.root if hasattr(sub, "root") else sub, trees, twin)
+        kids = [bare(c, trees, twin) for c in spec.children]
         if spec.type in ("Sequence", "Selector"):
-            cls = getattr(py_trees.composites, spec.type)
+            cls = twin(getattr(py_trees.composites, spec.type))
             return cls(spec.name, memory=bool(spec.params.get("memory", False)), children=kids)
         if spec.type == "Retry":
-            return py_trees.decorators.Retry(spec.name, kids[0], spec.params["num_failures"])
+            return twin(py_trees.decorators.Retry)(spec.name, kids[0], spec.params["num_failures"])
         if spec.type == "SuccessIsRunning":
-            return py_trees.decorators.SuccessIsRunning(spec.name, kids[0])
+            return twin(py_trees.decorators.SuccessIsRunning)(spec.name, kids[0])
         if spec.type in ("RestartOnChange",):
             return py_trees.decorators.Condition(spec.name, kids[0], py_trees.common.Status.SUCCESS)
         if kids:  # NeedsPriority: a selector over the levels, teaming unmet
-            return py_trees.composites.Selector(
+            return twin(py_trees.composites.Selector)(
                 spec.name,
                 memory=False,
                 children=[
@@ -164,11 +163,14 @@ def bare_tree_comparison(repeats: int = 5000) -> dict:
             )
         return statuses.get(spec.name, Success)(name=spec.name)
 
-    root = bare(doc.trees[doc.main], doc.trees)
-    c0 = _cpu()
-    for _ in range(repeats):
-        root.tick_once()
-    bare_us = 1e6 * (_cpu() - c0) / repeats
+    def per_tick(root: Any) -> float:
+        c0 = _cpu()
+        for _ in range(repeats):
+            root.tick_once()
+        return 1e6 * (_cpu() - c0) / repeats
+
+    bare_us = per_tick(bare(doc.trees[doc.main], doc.trees, lambda cls: cls))
+    lean_us = per_tick(bare(doc.trees[doc.main], doc.trees, lean.lean_class))
 
     sim = Simulation(load_scenario(ROOT / "scenarios" / "static.yaml"))
     while sim.world.tick < 70:
@@ -182,6 +184,7 @@ def bare_tree_comparison(repeats: int = 5000) -> dict:
     robot_ticks = 30 * sim.world.n
     return {
         "bare_us_per_tick": bare_us,
+        "lean_us_per_tick": lean_us,
         "ours_us_per_round": 1e6 * counter["s"] / counter["n"],
         "ours_us_per_robot_tick": 1e6 * counter["s"] / robot_ticks,
         "rounds_per_robot_tick": counter["n"] / robot_ticks,
@@ -436,6 +439,11 @@ def main() -> int:
         f"{cmp['bare_us_per_tick']:.0f} us; "
         f"ratio {cmp['ours_us_per_round'] / cmp['bare_us_per_tick']:.2f}x "
         f"({cmp['rounds_per_robot_tick']:.2f} rounds per robot-tick)"
+    )
+    print(
+        f"the same bare tree built from our lean composites and decorators: "
+        f"{cmp['lean_us_per_tick']:.0f} us "
+        f"({cmp['lean_us_per_tick'] / cmp['bare_us_per_tick']:.2f}x the stock tree)"
     )
     print(f"whole-fleet numpy lower bound of a routing tick: {floor_us:.1f} us per robot (N=1000)")
     rb = render_benchmark()
