@@ -205,9 +205,23 @@ def test_routing_exchanges_are_counted_and_charged_per_round() -> None:
     assert sum(sum(rs) for _, rs in charged) >= summary_counts
 
 
-def test_paper_scenarios_complete_without_overlap_under_the_authors_routing() -> None:
+PAPER_SCENARIOS = (
+    "static",
+    "laws",
+    "r5-t1",
+    "r10-t2",
+    "r15-t3",
+    "r20-t4",
+    "dynamic-1-1-1",
+    "dynamic-1-2",
+    "dynamic-2-1",
+)
+
+
+@pytest.mark.parametrize("name", PAPER_SCENARIOS)
+def test_paper_scenarios_complete_without_overlap_under_the_authors_routing(name: str) -> None:
     for seed in range(1, 11):
-        result = Simulation(load_scenario(ROOT / "scenarios" / "static.yaml", seed=seed)).run()
+        result = Simulation(load_scenario(ROOT / "scenarios" / f"{name}.yaml", seed=seed)).run()
         assert result.summary["planners"]["routing"] == "paper-stop-go"
         assert result.status == "completed", f"seed {seed}: {result.status}"
         assert_no_overlap(result)
