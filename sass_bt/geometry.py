@@ -398,10 +398,10 @@ def step_is_clear(
     step: ArrayLike,
     radius: float,
     *,
-    obstacles: ArrayLike = (),
-    positions: ArrayLike = (),
-    steps: ArrayLike = (),
-    radii: ArrayLike = (),
+    obstacles: tuple[tuple[float, float, float], ...] | FloatArray = (),
+    positions: tuple[tuple[float, float], ...] | FloatArray = (),
+    steps: tuple[tuple[float, float], ...] | FloatArray = (),
+    radii: tuple[float, ...] | FloatArray = (),
     margin: float = 1e-6,
 ) -> bool:
     """True if a disc of ``radius`` moving from ``position`` by ``step`` keeps more than
@@ -409,8 +409,8 @@ def step_is_clear(
     at ``positions`` moving by ``steps`` at the same time."""
     p0 = np.asarray(position, dtype=float)
     d0 = np.asarray(step, dtype=float)
-    obs = np.asarray(obstacles, dtype=float).reshape(-1, 3)
-    if len(obs):
+    if len(obstacles):
+        obs = np.asarray(obstacles, dtype=float).reshape(-1, 3)
         gap = min_distance_during_motion(
             np.broadcast_to(p0, (len(obs), 2)),
             np.broadcast_to(d0, (len(obs), 2)),
@@ -419,8 +419,8 @@ def step_is_clear(
         )
         if np.any(np.asarray(gap) < obs[:, 2] + radius + margin):
             return False
-    pos = np.asarray(positions, dtype=float).reshape(-1, 2)
-    if len(pos):
+    if len(positions):
+        pos = np.asarray(positions, dtype=float).reshape(-1, 2)
         stp = np.asarray(steps, dtype=float).reshape(-1, 2)
         rad = np.asarray(radii, dtype=float)
         gap = min_distance_during_motion(

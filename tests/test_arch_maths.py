@@ -57,8 +57,15 @@ def test_groups_are_the_connected_components(seed: int) -> None:
     assert [s.tolist() for s in conflict_sets(n, pairs)] == [s for s in want if len(s) >= 2]
 
 
-def test_groups_reject_pairs_outside_the_graph() -> None:
+def test_groups_of_tiny_graphs() -> None:
     assert groups(0, np.empty((0, 2), dtype=int)) == []
+    assert [s.tolist() for s in groups(2, [(1, 0)])] == [[0, 1]]
+    assert [s.tolist() for s in groups(2, [(1, 1)])] == [[0], [1]]
+    assert [s.tolist() for s in groups(3, [(2, 2)], min_size=2)] == []
+    assert groups(2, [(0, 1)])[0].dtype == np.intp
+
+
+def test_groups_reject_pairs_outside_the_graph() -> None:
     with pytest.raises(ValueError, match="out of range"):
         groups(3, [(0, 3)])
 

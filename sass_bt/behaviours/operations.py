@@ -460,6 +460,8 @@ class NegotiateRoute(SassBehaviour):
 def _straight_is_free(mine: tuple, others: tuple, obstacles: tuple) -> bool:
     """True if the straight step keeps clear of every static disc and every nearby move."""
     me: RobotInfo = mine[0]
+    if not others:
+        return geometry.step_is_clear(mine[1], mine[2], me.radius, obstacles=obstacles)
     pos, step, rad = _arrays(others)
     return geometry.step_is_clear(
         mine[1], mine[2], me.radius, obstacles=obstacles, positions=pos, steps=step, radii=rad

@@ -196,6 +196,13 @@ def groups(n: int, pairs: ArrayLike, *, min_size: int = 1) -> list[NDArray[np.in
         raise ValueError(f"pair index out of range 0..{n - 1}")
     if n == 0:
         return []
+    linked = edges[:, 0] != edges[:, 1]
+    if n <= 2 or not linked.any():
+        # No link, or two nodes (linked iff an edge joins them): the answer needs no graph,
+        # and most conflict sets are this small (scipy's call costs ~100x a tiny answer).
+        whole = n == 2 and bool(linked.any())
+        sets = [np.arange(n, dtype=np.intp)] if whole else [np.array([k]) for k in range(n)]
+        return [members.astype(np.intp) for members in sets if len(members) >= min_size]
     adjacency = sparse.csr_array(
         (np.ones(len(edges), dtype=bool), (edges[:, 0], edges[:, 1])), shape=(n, n)
     )
