@@ -300,8 +300,9 @@ def _reach(io_radius: float, io_step: float) -> float:
 
 class CommunicateRoute(SassBehaviour):
     """Communicate: share route proposals by DCM with the robots within collision reach, find
-    the potential collisions among them and merge those into conflict sets by Union-Find
-    (Alg. 2, routing). Robots that hold the same proposals find the same sets."""
+    the potential collisions among them and merge those into conflict sets (Alg. 2, routing:
+    the paper's Union-Find, as the components of the conflict graph). Robots that hold the
+    same proposals find the same sets."""
 
     DESCRIPTION = "Shares route proposals by DCM, detects potential collisions, builds sets."
     INPUT_PORTS = {"proposal": Port(tuple, description="this robot's proposal")}
