@@ -37,6 +37,7 @@ class FakeRobot:
 
     index, id, radius, step_length, capabilities = 0, 1, 1.0, 1.0, frozenset[str]()
     energy_policy = (20.0, 80.0)
+    formation_gap, routing_round = 3.0, "local"
 
     def __init__(self, *, peers: Peers = lambda topic, own: (), tasks: tuple = ()) -> None:
         self.position, self.battery, self.peers, self.tasks = np.zeros(2), 100.0, peers, tasks

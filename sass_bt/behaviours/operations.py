@@ -220,7 +220,7 @@ class ExecuteFormation(SassBehaviour):
             len(ranked),
             max(r.radius for r in ranked),
             io.wrecks(),
-            getattr(io, "formation_gap", 3.0),
+            io.formation_gap,
         )
         request = FormationRequest(
             task=task,
@@ -383,7 +383,7 @@ def _pairs(known: tuple) -> list[tuple[int, int]]:
 
 def _broadcast(io: Any) -> bool:
     """The authors' routing round: every robot hears every proposal (``routing_round``)."""
-    return getattr(io, "routing_round", "local") == "broadcast"
+    return io.routing_round == "broadcast"
 
 
 def _rectangle_sets(known: tuple, statics: tuple) -> tuple[tuple[int, ...], ...]:

@@ -100,6 +100,17 @@ class RobotProtocol(Protocol):
         """The (critical, resume) battery levels of the basic need."""
         ...
 
+    @property
+    def formation_gap(self) -> float:
+        """Clearance (px) a formation circle keeps between seated discs (widened if less)."""
+        ...
+
+    @property
+    def routing_round(self) -> str:
+        """``broadcast``: every robot takes part in every routing round (the authors');
+        ``local``: proposals go to the robots within collision reach."""
+        ...
+
     def chargers(self) -> tuple[Disc, ...]: ...
 
     # ------------------------------------------------------------------ talk
