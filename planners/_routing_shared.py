@@ -115,9 +115,9 @@ def field_target(
 ) -> np.ndarray:
     """:func:`geodesic_target` read off a cost-to-go field shared per goal and disc set.
 
-    The field is computed once for a goal and a set of static discs, and reused by every
-    agent and tick with the same goal and discs; a start outside its grid falls back to the
-    search of its own.
+    The field is computed once for a goal, a set of static discs and a box (snapped to a
+    coarse lattice, see :func:`~sass_bt.geometry.field_box`), and reused by every agent and
+    tick with the same goal and discs that starts in that box.
     """
     grown = radii + radius + clearance
     if len(centers) == 0 or np.all(
@@ -125,20 +125,17 @@ def field_target(
     ):
         return goal
     h = float(resolution or max(radius / 2.0, 1.0))
-    key = (goal.tobytes(), centers.tobytes(), grown.tobytes(), h)
+    lo, hi = geometry.field_box(goal, centers, grown, resolution=h, start=here)
+    key = (goal.tobytes(), centers.tobytes(), grown.tobytes(), h, lo.tobytes(), hi.tobytes())
     field = fields.get(key)
     if field is None:
-        field = fields[key] = geometry.CostField(goal, centers, grown, resolution=h, tol=clearance)
+        field = geometry.CostField(goal, centers, grown, resolution=h, box=(lo, hi), tol=clearance)
+        fields[key] = field
         if len(fields) > FIELDS_KEPT:
             fields.popitem(last=False)
     else:
         fields.move_to_end(key)
-    if field.covers(here):
-        waypoint = field.waypoint(here)
-    else:
-        waypoint = geometry.waypoint_around_discs(
-            here, goal, centers, grown, resolution=h, tol=clearance
-        )
+    waypoint = field.waypoint(here)
     return goal if waypoint is None else waypoint
 
 

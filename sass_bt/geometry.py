@@ -437,10 +437,11 @@ def step_is_clear(
 class CostField:
     """Cost-to-go to one goal on a grid around a set of static discs (one Dijkstra).
 
-    Built from the goal and the discs alone, so every robot steering for that goal past those
-    discs shares it, tick after tick, until a disc takes or leaves its place (a new set of
-    discs is a new field). :meth:`waypoint` answers what :func:`waypoint_around_discs` does
-    for any start inside the grid.
+    Built from the goal, the discs and a box alone, so every robot steering for that goal past
+    those discs from within the box shares it, tick after tick, until a disc takes or leaves
+    its place (a new set of discs is a new field). :meth:`waypoint` answers what
+    :func:`waypoint_around_discs` does for any start inside the grid. :func:`field_box` gives
+    the box for a start, on a coarse lattice so that nearby starts share one.
     """
 
     def __init__(
@@ -450,6 +451,7 @@ class CostField:
         radii: ArrayLike,
         *,
         resolution: float,
+        box: tuple[FloatArray, FloatArray] | None = None,
         max_cells: int = 250_000,
         tol: float = 1e-6,
     ) -> None:
@@ -460,9 +462,7 @@ class CostField:
         if not h > 0.0:
             raise ValueError(f"resolution must be > 0, got {resolution!r}")
         self.goal, self.centers, self.radii, self.tol = g, c, r, tol
-        pad = 2.0 * h
-        lo = np.minimum(g - pad, (c - r[:, None]).min(axis=0) - pad) if len(c) else g - pad
-        hi = np.maximum(g + pad, (c + r[:, None]).max(axis=0) + pad) if len(c) else g + pad
+        lo, hi = box if box is not None else field_box(g, c, r, resolution=h)
         cells = float(np.prod((hi - lo) / h + 1.0))
         if cells > max_cells:
             h *= float(np.sqrt(cells / max_cells))
@@ -504,6 +504,38 @@ class CostField:
         return _follow(
             a, g, c, r, self.xs, self.ys, self.h, self.cost, self.pred, self.goal_node, self.tol
         )
+
+
+FIELD_BLOCK = 16
+"""Grid cells per side of the lattice that field boxes snap to."""
+
+
+def field_box(
+    goal: ArrayLike,
+    centers: ArrayLike,
+    radii: ArrayLike,
+    *,
+    resolution: float,
+    start: ArrayLike | None = None,
+) -> tuple[FloatArray, FloatArray]:
+    """The box of a cost field: the goal and every disc, with room around them (and around
+    ``start``), its corners snapped outward to a lattice of ``FIELD_BLOCK`` cells."""
+    g = np.asarray(goal, dtype=float).reshape(2)
+    c = np.asarray(centers, dtype=float).reshape(-1, 2)
+    r = np.broadcast_to(np.asarray(radii, dtype=float), (len(c),))
+    h = float(resolution)
+    # Room around the discs for the robots that see them: a robot perceives discs within
+    # about two of their radii, so it usually starts inside the grid.
+    pad = 2.0 * h + (2.0 * float(r.max()) if len(r) else 0.0)
+    lo, hi = g - pad, g + pad
+    if len(c):
+        lo = np.minimum(lo, (c - r[:, None]).min(axis=0) - pad)
+        hi = np.maximum(hi, (c + r[:, None]).max(axis=0) + pad)
+    if start is not None:
+        a = np.asarray(start, dtype=float).reshape(2)
+        lo, hi = np.minimum(lo, a - 4.0 * h), np.maximum(hi, a + 4.0 * h)
+    block = FIELD_BLOCK * h
+    return g + block * np.floor((lo - g) / block), g + block * np.ceil((hi - g) / block)
 
 
 def _free_cells(xs: FloatArray, ys: FloatArray, c: FloatArray, r: FloatArray) -> NDArray[np.bool_]:
