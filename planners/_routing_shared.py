@@ -98,8 +98,9 @@ def geodesic_target(
     return goal if waypoint is None else waypoint
 
 
-FIELDS_KEPT = 128
-"""Cost-to-go fields a planner keeps (least recently used dropped first)."""
+FIELD_CELLS_KEPT = 8_000_000
+"""Grid cells of the cost-to-go fields a planner keeps, about 100 MB (least recently used
+dropped first): a thousand robots steer for a thousand goals."""
 
 
 def field_target(
@@ -131,8 +132,10 @@ def field_target(
     if field is None:
         field = geometry.CostField(goal, centers, grown, resolution=h, box=(lo, hi), tol=clearance)
         fields[key] = field
-        if len(fields) > FIELDS_KEPT:
-            fields.popitem(last=False)
+        kept = sum(f.nx * f.ny for f in fields.values())
+        while kept > FIELD_CELLS_KEPT and len(fields) > 1:
+            _, dropped = fields.popitem(last=False)
+            kept -= dropped.nx * dropped.ny
     else:
         fields.move_to_end(key)
     waypoint = field.waypoint(here)
