@@ -3,7 +3,6 @@ target and the swept-disc test against discs that hold still or take a committed
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections import OrderedDict
 from collections.abc import Iterable
@@ -12,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from sass_bt import geometry
+from sass_bt.errors import closest
 from sass_bt.planning.api import Parameter, RoutingRequest
 
 AT_GOAL = 1e-9
@@ -26,8 +26,8 @@ def check_names(owner: str, params: dict[str, Any], declared: tuple[Parameter, .
     known = [p.name for p in declared]
     for name in params:
         if name not in known:
-            close = difflib.get_close_matches(name, known, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            close = closest(name, known)
+            hint = f" (did you mean {close!r}?)" if close else ""
             raise TypeError(f"{owner}: unknown parameter {name!r}{hint}; known: {', '.join(known)}")
 
 

@@ -187,65 +187,6 @@ def resolve_safety(
     return stp, held
 
 
-# --------------------------------------------------------------------------- conflict sets
-
-
-class UnionFind:
-    """Disjoint sets over ``0 … n−1`` with path compression and union by rank."""
-
-    def __init__(self, n: int) -> None:
-        self.parent = list(range(n))
-        self.rank = [0] * n
-
-    def __len__(self) -> int:
-        return len(self.parent)
-
-    def find(self, i: int) -> int:
-        parent = self.parent
-        root = i
-        while parent[root] != root:
-            root = parent[root]
-        while parent[i] != root:
-            parent[i], i = root, parent[i]
-        return root
-
-    def union(self, i: int, j: int) -> bool:
-        """Merge the sets of ``i`` and ``j``; ``False`` if they were already one."""
-        root_i, root_j = self.find(i), self.find(j)
-        if root_i == root_j:
-            return False
-        if self.rank[root_i] < self.rank[root_j]:
-            root_i, root_j = root_j, root_i
-        self.parent[root_j] = root_i
-        if self.rank[root_i] == self.rank[root_j]:
-            self.rank[root_i] += 1
-        return True
-
-    def groups(self) -> list[list[int]]:
-        """Every set, members ascending, sets ordered by their smallest member."""
-        by_root: dict[int, list[int]] = {}
-        for i in range(len(self.parent)):
-            by_root.setdefault(self.find(i), []).append(i)
-        return sorted(by_root.values(), key=lambda members: members[0])
-
-
-def conflict_sets(n: int, pairs: ArrayLike) -> list[IntArray]:
-    """The connected sets of size ≥ 2 of the conflict graph, in a deterministic order.
-
-    Each set is sorted by index and the list by smallest member, so every robot that merges
-    the same pairs agrees on the same sets.
-    """
-    edges = np.asarray(pairs, dtype=np.intp).reshape(-1, 2)
-    if len(edges) and (edges.min() < 0 or edges.max() >= n):
-        raise ValueError(f"pair index out of range 0..{n - 1}")
-    union_find = UnionFind(n)
-    for i, j in edges.tolist():
-        union_find.union(i, j)
-    return [
-        np.asarray(members, dtype=np.intp) for members in union_find.groups() if len(members) >= 2
-    ]
-
-
 # --------------------------------------------------------------------------- paths
 
 

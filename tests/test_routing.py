@@ -230,18 +230,14 @@ def test_overlaps_finds_exactly_the_overlapping_pairs():
 
 
 def test_conflict_sets_of_a_hand_made_graph():
+    from sass_bt.negotiation import conflict_sets
+
     pairs = [(5, 3), (0, 3), (7, 6), (0, 5), (8, 9), (9, 6)]
-    got = geometry.conflict_sets(11, pairs)
+    got = conflict_sets(11, pairs)
     assert [s.tolist() for s in got] == [[0, 3, 5], [6, 7, 8, 9]]
-    assert geometry.conflict_sets(4, np.empty((0, 2), dtype=int)) == []
-
-
-def test_union_find_merges_once():
-    uf = geometry.UnionFind(6)
-    assert uf.union(0, 1) and uf.union(2, 3) and uf.union(1, 3)
-    assert not uf.union(0, 2)
-    assert uf.find(3) == uf.find(0) != uf.find(4)
-    assert uf.groups() == [[0, 1, 2, 3], [4], [5]]
+    assert conflict_sets(4, np.empty((0, 2), dtype=int)) == []
+    with pytest.raises(ValueError, match="out of range"):
+        conflict_sets(3, [(0, 3)])
 
 
 def test_resolve_safety_holds_the_lower_priority_of_a_head_on_pair():
