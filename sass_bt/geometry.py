@@ -261,74 +261,14 @@ def waypoint_around_discs(
     cells = float(np.prod(span / h + 1.0))
     if cells > max_cells:
         h *= float(np.sqrt(cells / max_cells))
-    i_lo = np.floor((lo - g) / h).astype(int)
-    i_hi = np.ceil((hi - g) / h).astype(int)
-    nx, ny = int(i_hi[0] - i_lo[0] + 1), int(i_hi[1] - i_lo[1] + 1)
-    xs = g[0] + h * np.arange(i_lo[0], i_hi[0] + 1)
-    ys = g[1] + h * np.arange(i_lo[1], i_hi[1] + 1)
-
-    free = np.ones((ny, nx), dtype=bool)
-    for (cx, cy), cr in zip(c, r, strict=True):
-        x0, x1 = np.searchsorted(xs, (cx - cr, cx + cr))
-        y0, y1 = np.searchsorted(ys, (cy - cr, cy + cr))
-        dx = xs[x0:x1] - cx
-        dy = ys[y0:y1] - cy
-        free[y0:y1, x0:x1] &= dy[:, None] ** 2 + dx[None, :] ** 2 >= cr * cr
-    goal_node = int(-i_lo[1] * nx - i_lo[0])
+    xs, ys, goal_node = _grid(g, lo, hi, h)
+    free = _free_cells(xs, ys, c, r)
     if not free.flat[goal_node]:
         return None
-
-    index = np.arange(nx * ny).reshape(ny, nx)
-    rows: list[IntArray] = []
-    cols: list[IntArray] = []
-    weights: list[FloatArray] = []
-    for (sy, sx), w in (
-        ((0, 1), h),
-        ((1, 0), h),
-        ((1, 1), h * np.sqrt(2)),
-        ((1, -1), h * np.sqrt(2)),
-    ):
-        ya, yb = slice(0, ny - sy), slice(sy, ny)
-        xa, xb = (
-            (slice(0, nx - sx), slice(sx, nx)) if sx >= 0 else (slice(-sx, nx), slice(0, nx + sx))
-        )
-        both = free[ya, xa] & free[yb, xb]
-        rows.append(index[ya, xa][both])
-        cols.append(index[yb, xb][both])
-        weights.append(np.full(int(both.sum()), w))
-    graph = coo_matrix(
-        (np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
-        shape=(nx * ny, nx * ny),
-    ).tocsr()
-    cost, pred = dijkstra(graph, directed=False, indices=goal_node, return_predecessors=True)
-
-    # Enter the grid at a nearby node seen from the start, the one with the shortest total.
-    ix = np.clip(np.round((a[0] - xs[0]) / h).astype(int) + np.arange(-2, 3), 0, nx - 1)
-    iy = np.clip(np.round((a[1] - ys[0]) / h).astype(int) + np.arange(-2, 3), 0, ny - 1)
-    near = np.unique(index[np.ix_(iy, ix)].ravel())
-    near = near[np.isfinite(cost[near])]
-    if len(near) == 0:
-        return None
-    points = np.column_stack((xs[near % nx], ys[near // nx]))
-    seen = np.all(segment_distances(a, points, c) >= r - tol, axis=1)
-    if not seen.any():
-        return None
-    near, points = near[seen], points[seen]
-    total = np.hypot(*(points - a).T) + cost[near]
-    node = int(near[np.argmin(total)])
-
-    path = [node]
-    while path[-1] != goal_node:
-        path.append(int(pred[path[-1]]))
-    nodes = np.asarray(path)
-    vertices = np.column_stack((xs[nodes % nx], ys[nodes // nx]))
-    vertices[-1] = g
-    clear = np.all(segment_distances(a, vertices, c) >= r - tol, axis=1)
-    blocked = np.flatnonzero(~clear)
-    last = len(vertices) - 1 if len(blocked) == 0 else max(int(blocked[0]) - 1, 0)
-    if np.hypot(*(vertices[last] - a)) < 1e-9 and last + 1 < len(vertices):
-        last += 1
-    return vertices[last]
+    cost, pred = dijkstra(
+        _grid_graph(free, h), directed=False, indices=goal_node, return_predecessors=True
+    )
+    return _follow(a, g, c, r, xs, ys, h, cost, pred, goal_node, tol)
 
 
 # --------------------------------------------------------------------------- swept discs
@@ -408,14 +348,9 @@ class CostField:
         if cells > max_cells:
             h *= float(np.sqrt(cells / max_cells))
         self.h = h
-        i_lo = np.floor((lo - g) / h).astype(int)
-        i_hi = np.ceil((hi - g) / h).astype(int)
-        nx, ny = int(i_hi[0] - i_lo[0] + 1), int(i_hi[1] - i_lo[1] + 1)
-        self.nx, self.ny = nx, ny
-        self.xs = g[0] + h * np.arange(i_lo[0], i_hi[0] + 1)
-        self.ys = g[1] + h * np.arange(i_lo[1], i_hi[1] + 1)
+        self.xs, self.ys, self.goal_node = _grid(g, lo, hi, h)
+        nx, ny = self.nx, self.ny = len(self.xs), len(self.ys)
         free = _free_cells(self.xs, self.ys, c, r)
-        self.goal_node = int(-i_lo[1] * nx - i_lo[0])
         self.reachable = bool(free.flat[self.goal_node])
         self.cost = np.full(nx * ny, np.inf)
         self.pred = np.full(nx * ny, -9999, dtype=np.int32)
@@ -477,6 +412,18 @@ def field_box(
         lo, hi = np.minimum(lo, a - 4.0 * h), np.maximum(hi, a + 4.0 * h)
     block = FIELD_BLOCK * h
     return g + block * np.floor((lo - g) / block), g + block * np.ceil((hi - g) / block)
+
+
+def _grid(
+    g: FloatArray, lo: FloatArray, hi: FloatArray, h: float
+) -> tuple[FloatArray, FloatArray, int]:
+    """Grid node coordinates over the box, spaced ``h`` and aligned on the goal ``g``, and
+    the goal's node index."""
+    i_lo = np.floor((lo - g) / h).astype(int)
+    i_hi = np.ceil((hi - g) / h).astype(int)
+    xs = g[0] + h * np.arange(i_lo[0], i_hi[0] + 1)
+    ys = g[1] + h * np.arange(i_lo[1], i_hi[1] + 1)
+    return xs, ys, int(-i_lo[1] * len(xs) - i_lo[0])
 
 
 def _free_cells(xs: FloatArray, ys: FloatArray, c: FloatArray, r: FloatArray) -> NDArray[np.bool_]:
