@@ -52,6 +52,20 @@ def angles(value: Any, name: str, owner: str) -> tuple[float, ...]:
     return tuple(out)
 
 
+def request_arrays(
+    request: RoutingRequest,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The agents' positions, goals and radii, the static discs ``(x, y, r)`` and the
+    moving discs ``(x, y, dx, dy, r)`` of a request, as arrays."""
+    agents = request.agents
+    pos = np.array([a.position for a in agents], dtype=float).reshape(-1, 2)
+    goal = np.array([a.goal for a in agents], dtype=float).reshape(-1, 2)
+    rad = np.array([a.radius for a in agents], dtype=float)
+    obstacles = np.array(request.obstacles, dtype=float).reshape(-1, 3)
+    moving = np.array(request.moving, dtype=float).reshape(-1, 5)
+    return pos, goal, rad, obstacles, moving
+
+
 def start_overlap(
     request: RoutingRequest, pos: np.ndarray, rad: np.ndarray, obstacles: np.ndarray
 ) -> str | None:

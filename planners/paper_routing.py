@@ -101,11 +101,7 @@ class PaperStopGo:
         agents = request.agents
         if not agents:
             return RoutingPlan(steps=(), waits=0)
-        pos = np.array([a.position for a in agents], dtype=float).reshape(-1, 2)
-        goal = np.array([a.goal for a in agents], dtype=float).reshape(-1, 2)
-        rad = np.array([a.radius for a in agents], dtype=float)
-        obstacles = np.array(request.obstacles, dtype=float).reshape(-1, 3)
-        moving = np.array(request.moving, dtype=float).reshape(-1, 5)
+        pos, goal, rad, obstacles, moving = shared.request_arrays(request)
         problem = shared.start_overlap(request, pos, rad, obstacles)
         if problem is not None:
             return Infeasible(problem)

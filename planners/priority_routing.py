@@ -129,12 +129,8 @@ class PriorityRouting:
         agents = request.agents
         if not agents:
             return RoutingPlan(steps=(), waits=0)
-        pos = np.array([a.position for a in agents], dtype=float).reshape(-1, 2)
-        goal = np.array([a.goal for a in agents], dtype=float).reshape(-1, 2)
-        rad = np.array([a.radius for a in agents], dtype=float)
+        pos, goal, rad, obstacles, moving = shared.request_arrays(request)
         reach = np.array([a.step for a in agents], dtype=float)
-        obstacles = np.array(request.obstacles, dtype=float).reshape(-1, 3)
-        moving = np.array(request.moving, dtype=float).reshape(-1, 5)
 
         problem = shared.start_overlap(request, pos, rad, obstacles)
         if problem is not None:
@@ -334,14 +330,7 @@ class _Discs:
 
         ``ahead_only`` ignores the agents that may still make way.
         """
-        reach = float(np.hypot(*options.T).max())
-        gap = self.pos - position
-        moves = np.sqrt(np.einsum("ij,ij->i", self.step, self.step))
-        near = (
-            np.sqrt(np.einsum("ij,ij->i", gap, gap))
-            <= (self.rad + radius + reach + moves + clearance) * (1.0 + 1e-9) + 1e-9
-        )
-        near[row] = False
+        near = self._near(row, position, radius, options, clearance)
         if ahead_only:
             near &= ~self.yielding
         if not near.any():
@@ -351,10 +340,10 @@ class _Discs:
         )
         return np.all(clear, axis=1)
 
-    def free_both(
+    def _near(
         self, row: int, position: np.ndarray, radius: float, options: np.ndarray, clearance: float
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """``free`` and ``free(..., ahead_only=True)`` from one swept-distance computation."""
+    ) -> np.ndarray:
+        """The other discs any motion in ``options`` could come within ``clearance`` of."""
         reach = float(np.hypot(*options.T).max())
         gap = self.pos - position
         moves = np.sqrt(np.einsum("ij,ij->i", self.step, self.step))
@@ -363,6 +352,13 @@ class _Discs:
             <= (self.rad + radius + reach + moves + clearance) * (1.0 + 1e-9) + 1e-9
         )
         near[row] = False
+        return near
+
+    def free_both(
+        self, row: int, position: np.ndarray, radius: float, options: np.ndarray, clearance: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``free`` and ``free(..., ahead_only=True)`` from one swept-distance computation."""
+        near = self._near(row, position, radius, options, clearance)
         if not near.any():
             every = np.ones(len(options), dtype=bool)
             return every, every.copy()
