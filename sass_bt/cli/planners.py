@@ -457,31 +457,30 @@ def register(subparsers: Any) -> None:
 
     planners = subparsers.add_parser("planners", help="the installed planners")
     sub = planners.add_subparsers(dest="planners_command", required=True)
-    listing = sub.add_parser(
-        "list", help="every installed planner: kind, parameters and where it comes from"
-    )
-    listing.add_argument("--kind", help=f"only this kind ({', '.join(KINDS)})")
-    listing.add_argument(
-        "planners",
-        nargs="*",
-        metavar="KIND=NAME",
-        help="only these; a NAME may be module:Class (with --allow-import)",
-    )
-    add_allow_import(listing)
-    listing.set_defaults(func=cmd_list)
-
-    check = sub.add_parser(
-        "check", help="run the planner conformance suite (sass_bt.testing) on planners"
-    )
-    check.add_argument("--kind", help=f"only this kind ({', '.join(KINDS)})")
-    check.add_argument(
-        "planners",
-        nargs="*",
-        metavar="KIND=NAME",
-        help="default: every installed planner; a NAME may be module:Class (with --allow-import)",
-    )
-    add_allow_import(check)
-    check.set_defaults(func=cmd_check)
+    for name, func, summary, which in (
+        (
+            "list",
+            cmd_list,
+            "every installed planner: kind, parameters and where it comes from",
+            "only these",
+        ),
+        (
+            "check",
+            cmd_check,
+            "run the planner conformance suite (sass_bt.testing) on planners",
+            "default: every installed planner",
+        ),
+    ):
+        command = sub.add_parser(name, help=summary)
+        command.add_argument("--kind", help=f"only this kind ({', '.join(KINDS)})")
+        command.add_argument(
+            "planners",
+            nargs="*",
+            metavar="KIND=NAME",
+            help=f"{which}; a NAME may be module:Class (with --allow-import)",
+        )
+        add_allow_import(command)
+        command.set_defaults(func=func)
 
     cmp = subparsers.add_parser(
         "compare",
