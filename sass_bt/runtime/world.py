@@ -25,7 +25,7 @@ import numpy as np
 
 from ..comm.graph import as_adjacency, components
 from ..scenario.schema import Scenario
-from ..sim.simulation import RunResult, Simulation
+from ..sim.simulation import RunResult, Simulation, run_mission
 from . import keys
 from .bus import Bus
 
@@ -108,16 +108,8 @@ class WorldNode:
         limit = self.scenario.tick_limit if tick_limit is None else tick_limit
         status = "tick_limit"
         try:
-            while w.tick < limit:
-                self.step()
-                if on_tick is not None:
-                    on_tick(self)
-                if w.mission_done():
-                    status = "completed"
-                    break
-                if not w.alive.any():
-                    status = "all_dead"
-                    break
+            after = None if on_tick is None else (lambda: on_tick(self))
+            status = run_mission(w, self.step, limit, after)
         finally:
             self.stop(status)
             sim.close()

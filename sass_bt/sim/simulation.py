@@ -82,6 +82,22 @@ class RunResult:
     trace: Trace
 
 
+def run_mission(
+    world: Any, step: Callable[[], None], limit: int, after: Callable[[], Any] | None = None
+) -> str:
+    """Step until the mission is done, every robot is dead or ``world.tick`` reaches
+    ``limit``; the run's status. ``after`` is called after every step."""
+    while world.tick < limit:
+        step()
+        if after is not None:
+            after()
+        if world.mission_done():
+            return "completed"
+        if not world.alive.any():
+            return "all_dead"
+    return "tick_limit"
+
+
 class Simulation:
     def __init__(
         self, scenario: Scenario, *, tree: str | Path | None = None, record_tree: bool = False
@@ -481,16 +497,7 @@ class Simulation:
             bar = tqdm(total=limit, desc=self.scenario.name, unit="tick", leave=False)
         status = "tick_limit"
         try:
-            while w.tick < limit:
-                self.step()
-                if bar is not None:
-                    bar.update(1)
-                if w.mission_done():
-                    status = "completed"
-                    break
-                if not w.alive.any():
-                    status = "all_dead"
-                    break
+            status = run_mission(w, self.step, limit, None if bar is None else bar.update)
         finally:
             if bar is not None:
                 bar.total = bar.n  # the bar ends where the mission did, not at tick_limit
