@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 from py_trees.ports import PortInformation as Port
+from scipy.spatial import cKDTree
 
 from .. import formation, geometry
 from ..negotiation import (
@@ -328,34 +329,15 @@ class CommunicateRoute(SassBehaviour):
         if got is None:
             self._offer(mine, reach)
             return S.RUNNING
-        known = tuple(sorted((v for _, v in got.items), key=lambda p: p[0].id))
-        if broadcast:
-            statics = io.static_near(tuple(p[1] for p in known), _reach(io.radius, io.step_length))
-            sets = io.shared(
-                ("rectangle-sets", known, statics), lambda: _rectangle_sets(known, statics)
-            )
-        else:
-            sets = io.shared(("conflict-sets", known), lambda: _conflict_sets(known))
-        mine_set = next((cs for cs in sets if io.id in cs), (io.id,))
-        by_id = {p[0].id: p for p in known}
-        if broadcast and any(io.id in cs for cs in sets):
-            # In a set, if only with static discs: it plans (the flag is "not straight").
-            by_id = {m: (*by_id[m][:4], True) for m in mine_set}
+        board = _route_board(io, got, broadcast)
+        mine_set = board.set_of.get(io.id, (io.id,))
         if len(mine_set) > 1:
-            members = set(mine_set)
-            for a, b in io.shared(("conflict-pairs", known), lambda: _pairs(known)):
-                if a in members:
-                    io.report("pairs.routing", key=(a, b))
-        self._set_output("conflict_set", tuple(by_id[m] for m in mine_set))
+            for a, b in board.pairs_of(mine_set):
+                io.report("pairs.routing", key=(a, b))
+        self._set_output("conflict_set", board.conflict_set(io.id, mine_set))
         x, y = mine[1]
-        near = 2.0 * _reach(io.radius, io.step_length)
         self._set_output(
-            "others",
-            tuple(
-                p
-                for p in known
-                if p[0].id not in mine_set and abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near
-            ),
+            "others", board.others(x, y, mine_set, 2.0 * _reach(io.radius, io.step_length))
         )
         return S.SUCCESS
 
@@ -363,6 +345,100 @@ class CommunicateRoute(SassBehaviour):
         """Post the proposal; while it is out the robot is no static obstacle to others."""
         self.io.post("route", proposal, reach=reach)
         self._set_output("routing", self.io.now())
+
+
+class _RouteBoard:
+    """What a robot derives from the route proposals it holds: the conflict sets, each
+    member's set and the proposals near a point.
+
+    Robots that hold the very same proposals (a delivery's ``group``) derive the same, so
+    one board serves them all: each robot then reads its own row in time that grows with
+    its set and its neighbourhood, not with the number of proposals it holds.
+    """
+
+    def __init__(self, known: tuple, statics: tuple | None) -> None:
+        self.known = known
+        self.flag = statics is not None
+        sets = _conflict_sets(known) if statics is None else _rectangle_sets(known, statics)
+        self.sets = sets
+        self.set_of: dict[int, tuple[int, ...]] = {}
+        for cs in sets:
+            for m in cs:
+                self.set_of.setdefault(m, cs)
+        self.by_id = {p[0].id: p for p in known}
+        self._csets: dict[tuple[int, ...], tuple] = {}
+        self._pairs: list[tuple[int, int]] | None = None
+        self._pairs_of: dict[tuple[int, ...], list[tuple[int, int]]] = {}
+        self._tree: cKDTree | None = None
+
+    def conflict_set(self, me: int, mine_set: tuple[int, ...]) -> tuple:
+        """The proposals of ``mine_set``; under broadcast, members of a set plan (the
+        flag is "not straight"), even in a set with static discs alone."""
+        cset = self._csets.get(mine_set)
+        if cset is None:
+            by_id = self.by_id
+            if self.flag and me in self.set_of:
+                cset = tuple((*by_id[m][:4], True) for m in mine_set)
+            else:
+                cset = tuple(by_id[m] for m in mine_set)
+            self._csets[mine_set] = cset
+        return cset
+
+    def pairs_of(self, members: tuple[int, ...]) -> list[tuple[int, int]]:
+        """The potential collisions whose first robot is in ``members``, in pair order."""
+        got = self._pairs_of.get(members)
+        if got is None:
+            if self._pairs is None:
+                self._pairs = _pairs(self.known)
+            inside = set(members)
+            got = self._pairs_of[members] = [(a, b) for a, b in self._pairs if a in inside]
+        return got
+
+    def others(self, x: float, y: float, mine_set: tuple[int, ...], near: float) -> tuple:
+        """Proposals outside ``mine_set`` whose robots stand within ``near`` of (x, y) on
+        both axes, in robot-id order."""
+        known = self.known
+        if len(known) <= _BOARD_SCAN:
+            return tuple(
+                p
+                for p in known
+                if p[0].id not in mine_set and abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near
+            )
+        if self._tree is None:
+            self._tree = cKDTree(np.array([p[1] for p in known], dtype=float))
+        # The tree's Chebyshev ball, a little wider, finds the candidates; the test above
+        # then decides each one exactly as the scan would.
+        rows = sorted(self._tree.query_ball_point((x, y), near * (1 + 1e-9) + 1e-9, p=np.inf))
+        found = []
+        for i in rows:
+            p = known[i]
+            if p[0].id not in mine_set and abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near:
+                found.append(p)
+        return tuple(found)
+
+
+_BOARD_SCAN = 64
+"""Up to this many proposals a scan finds the near ones faster than a k-d tree."""
+
+
+def _route_board(io: Any, got: Any, broadcast: bool) -> _RouteBoard:
+    """The board of the proposals in ``got``, shared by every robot of its group."""
+    group = got.group
+    if group is None:
+        known = tuple(sorted((v for _, v in got.items), key=lambda p: p[0].id))
+        ident: Any = known
+    else:
+        known = tuple([v for _, v in group])
+        ident = id(group)
+
+    def build() -> tuple[_RouteBoard, Any]:
+        statics = None
+        if broadcast:
+            statics = io.static_near(tuple(p[1] for p in known), _reach(io.radius, io.step_length))
+        return _RouteBoard(known, statics), group
+
+    board, _ = io.shared(("route-board", broadcast, ident), build)
+    return board
 
 
 def _arrays(known: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

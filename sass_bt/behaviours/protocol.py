@@ -31,11 +31,18 @@ Disc = tuple[float, float, float]
 
 @dataclasses.dataclass(frozen=True)
 class Delivery:
-    """What one robot holds after an exchange: ``(robot_id, datum)`` pairs, itself first."""
+    """What one robot holds after an exchange: ``(robot_id, datum)`` pairs, itself first.
+
+    ``group``, when the medium knows it, holds the same pairs in robot-id order, and robots
+    that hold the same set share the very same tuple: a computation over what a robot holds
+    can then be shared with every robot of its group by the tuple's identity, instead of
+    hashing the whole set once per robot (a broadcast at N = 1000 is a million pairs).
+    """
 
     items: tuple[tuple[int, Any], ...]
     complete: bool
     participants: int
+    group: tuple[tuple[int, Any], ...] | None = None
 
 
 @runtime_checkable

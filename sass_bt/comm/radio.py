@@ -19,7 +19,7 @@ import numpy as np
 from ..behaviours.protocol import Delivery
 from ..sim.world import World
 from .dcm import dcm
-from .graph import components, unit_disk_graph
+from .graph import _fits_in_range, components, unit_disk_graph
 
 
 @dataclasses.dataclass
@@ -53,55 +53,100 @@ class Medium:
     def exchange(self) -> set[int]:
         """Run every posted exchange; return the robots that received something."""
         delivered: set[int] = set()
-        w = self.world
         for topic in sorted(self._posts):
-            posts = self._posts[topic]
-            taking_part = self.participants(posts, next(iter(posts.values()))[1])
-            if taking_part is None:
-                continue
-            idx, adj, relays = taking_part
-            res = dcm(
-                adj,
-                loss=self.settings.loss,
-                rng=self.rng,
-                max_rounds=self.settings.max_rounds,
-                patience=self.settings.patience,
-            )
-            if not topic.startswith(self.uncharged):
-                w.charge_comm(idx, res.rounds)
-            st = self.stats
-            st.exchanges += 1
-            st.rounds += int(res.total_rounds)
-            st.messages += int(res.messages)
-            st.lost += int(res.lost)
-            st.retried += int(res.retried)
-            st.incomplete += int(np.count_nonzero(~res.complete))
-            keys = idx.tolist()
-            pairs = [(k + 1, posts[k][0] if k in posts else None) for k in keys]
-            knowledge = res.knowledge & ~relays[None, :]
-            complete = res.complete.tolist()
-            # Robots holding the same set share one tuple of it (a clique's members all do):
-            # each robot's delivery is then its own pair followed by that tuple without it.
-            packed = np.packbits(knowledge, axis=1)
-            held: dict[bytes, tuple[list[int], tuple[tuple[int, Any], ...]]] = {}
-            for row, k in enumerate(keys):
-                if not w.alive[k] or relays[row]:
-                    continue
-                row_key = packed[row].tobytes()
-                group = held.get(row_key)
-                if group is None:
-                    cols = np.flatnonzero(knowledge[row]).tolist()
-                    group = held[row_key] = (cols, tuple([pairs[c] for c in cols]))
-                cols, known = group
-                at = bisect.bisect_left(cols, row)
-                if at < len(cols) and cols[at] == row:
-                    items = (known[at], *known[:at], *known[at + 1 :])
-                else:
-                    items = (pairs[row], *known)
-                self._inbox[(k, topic)] = Delivery(items, bool(complete[row]), len(idx))
-                delivered.add(k)
+            self._exchange(topic, self._posts[topic], delivered)
         self._posts.clear()
         return delivered
+
+    def _exchange(
+        self, topic: str, posts: dict[int, tuple[Any, float | None]], delivered: set[int]
+    ) -> None:
+        """One topic's exchange: DCM among its participants, then every inbox filled."""
+        w = self.world
+        if self._clique(topic, posts, delivered):
+            return
+        taking_part = self.participants(posts, next(iter(posts.values()))[1])
+        if taking_part is None:
+            return
+        idx, adj, relays = taking_part
+        res = dcm(
+            adj,
+            loss=self.settings.loss,
+            rng=self.rng,
+            max_rounds=self.settings.max_rounds,
+            patience=self.settings.patience,
+        )
+        self._account(topic, idx, res.rounds, int(res.total_rounds), int(res.messages))
+        st = self.stats
+        st.lost += int(res.lost)
+        st.retried += int(res.retried)
+        st.incomplete += int(np.count_nonzero(~res.complete))
+        keys = idx.tolist()
+        pairs = [(k + 1, posts[k][0] if k in posts else None) for k in keys]
+        knowledge = res.knowledge & ~relays[None, :]
+        complete = res.complete.tolist()
+        # Robots holding the same set share one tuple of it (a clique's members all do):
+        # each robot's delivery is then its own pair followed by that tuple without it.
+        packed = np.packbits(knowledge, axis=1)
+        held: dict[bytes, tuple[list[int], tuple[tuple[int, Any], ...]]] = {}
+        for row, k in enumerate(keys):
+            if not w.alive[k] or relays[row]:
+                continue
+            row_key = packed[row].tobytes()
+            group = held.get(row_key)
+            if group is None:
+                cols = np.flatnonzero(knowledge[row]).tolist()
+                group = held[row_key] = (cols, tuple([pairs[c] for c in cols]))
+            cols, known = group
+            at = bisect.bisect_left(cols, row)
+            if at < len(cols) and cols[at] == row:
+                items = (known[at], *known[:at], *known[at + 1 :])
+            else:
+                items = (pairs[row], *known)
+            self._inbox[(k, topic)] = Delivery(items, bool(complete[row]), len(idx), known)
+            delivered.add(k)
+
+    def _clique(
+        self, topic: str, posts: dict[int, tuple[Any, float | None]], delivered: set[int]
+    ) -> bool:
+        """DCM in closed form where no message can be lost and every participant hears
+        every other directly: each holds everyone's datum after one round (none alone).
+
+        The same outcome as :func:`~.dcm.dcm` on the complete graph (its own clique case),
+        without building the graph, its n² knowledge matrix or one bit row per robot.
+        False when the exchange is not such a clique (the general path runs instead).
+        """
+        w = self.world
+        reach = next(iter(posts.values()))[1]
+        keys = sorted(k for k in posts if w.alive[k])
+        n = len(keys)
+        if n == 0 or (n > 1 and (self.settings.loss > 0.0 or self.settings.max_rounds < 1)):
+            return False
+        idx = np.array(keys, dtype=np.int64)
+        if n > 1:
+            ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
+            if not _fits_in_range(w.position[idx], ranges):
+                return False
+        active = 1 if n > 1 else 0
+        self._account(topic, idx, np.full(n, active, dtype=np.int64), active, active * n * (n - 1))
+        known = tuple([(k + 1, posts[k][0]) for k in keys])
+        inbox = self._inbox
+        for row, k in enumerate(keys):
+            items = (known[row], *known[:row], *known[row + 1 :]) if row else known
+            inbox[(k, topic)] = Delivery(items, True, n, known)
+        delivered.update(keys)
+        return True
+
+    def _account(
+        self, topic: str, idx: np.ndarray, rounds: np.ndarray, total: int, messages: int
+    ) -> None:
+        """Charge an exchange's participants their rounds and count it."""
+        if not topic.startswith(self.uncharged):
+            self.world.charge_comm(idx, rounds)
+        st = self.stats
+        st.exchanges += 1
+        st.rounds += total
+        st.messages += messages
 
     def participants(
         self, posters: Iterable[int], reach: float | None
