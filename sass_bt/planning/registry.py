@@ -20,6 +20,8 @@ import dataclasses
 import functools
 import importlib
 import os
+import sys
+import time
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from importlib import metadata
@@ -91,9 +93,11 @@ def resolve_entry_point(group: str, name: str, *, what: str) -> Any:
     if ":" in name:
         check_import(name, what=what)
         return _import(name, what)
-    found = [ep for ep in metadata.entry_points(group=group) if ep.name == name]
+    found = [ep for ep in _entry_points(group) if ep.name == name]
     if not found:
-        known = sorted({ep.name for ep in metadata.entry_points(group=group)})
+        found = [ep for ep in _entry_points(group, fresh=True) if ep.name == name]
+    if not found:
+        known = sorted({ep.name for ep in _entry_points(group)})
         raise PlannerError(
             f"unknown {what} '{name}'", fix=did_you_mean(name, known) if known else "none installed"
         )
@@ -143,21 +147,85 @@ class PlannerSpec:
         return _checked_class(cls, self.kind, self.id)
 
 
-def _scan(kind: str) -> list[PlannerSpec]:
-    """Every entry point of ``kind``, in discovery order, duplicates included."""
-    found: list[PlannerSpec] = []
-    for ep in metadata.entry_points(group=GROUP.format(kind=kind)):
+@dataclasses.dataclass(frozen=True)
+class _EntryPoint:
+    """What the registry reads of an entry point, read once per installed state."""
+
+    name: str
+    value: str
+    distribution: str | None
+    version: str | None
+
+
+_RACY_NS = 2_000_000_000
+"""A directory changed this recently may change again within its clock's granularity
+without its modification time moving: its scan is not reused."""
+
+_SCANS: dict[str, tuple[tuple[Any, ...], tuple[_EntryPoint, ...]]] = {}
+
+
+def _path_state() -> tuple[Any, ...]:
+    """What ``importlib.metadata`` finds distributions by: the path entries, each one's
+    modification time (installing or removing a distribution adds or removes a directory
+    there), and the finders."""
+    entries: list[tuple[str, str, int | None]] = []
+    for entry in sys.path:
+        place = entry or os.getcwd()
+        try:
+            entries.append((entry, place, os.stat(place).st_mtime_ns))
+        except (OSError, TypeError, ValueError):
+            entries.append((entry, place, None))
+    return (tuple(entries), tuple(map(id, sys.meta_path)))
+
+
+def _entry_points(group: str, *, fresh: bool = False) -> tuple[_EntryPoint, ...]:
+    """The entry points of ``group``, in discovery order, duplicates included.
+
+    Reading them parses every installed distribution's metadata (tens of milliseconds), so
+    a scan is reused while the path entries and their modification times stay the same;
+    ``fresh`` rescans, past ``importlib``'s own caches too (a name not found may have been
+    installed since). Directories modified in the last two seconds are not trusted to show
+    a further change."""
+    state = _path_state()
+    cached = _SCANS.get(group)
+    if not fresh and cached is not None and cached[0] == state:
+        return cached[1]
+    if fresh:
+        importlib.invalidate_caches()
+        metadata.MetadataPathFinder().invalidate_caches()  # not done by the line above in 3.11
+    now = time.time_ns()
+    found = []
+    for ep in metadata.entry_points(group=group):
         dist = ep.dist
         found.append(
-            PlannerSpec(
-                id=ep.name,
-                kind=kind,
-                entry_point=ep.value,
+            _EntryPoint(
+                name=ep.name,
+                value=ep.value,
                 distribution=dist.name if dist is not None else None,
                 version=dist.version if dist is not None else None,
             )
         )
-    return found
+    scanned = tuple(found)
+    mtimes = [entry[2] for entry in state[0] if entry[2] is not None]
+    if all(mtime < now - _RACY_NS for mtime in mtimes):
+        _SCANS[group] = (state, scanned)
+    else:
+        _SCANS.pop(group, None)
+    return scanned
+
+
+def _scan(kind: str, *, fresh: bool = False) -> list[PlannerSpec]:
+    """Every entry point of ``kind``, in discovery order, duplicates included."""
+    return [
+        PlannerSpec(
+            id=ep.name,
+            kind=kind,
+            entry_point=ep.value,
+            distribution=ep.distribution,
+            version=ep.version,
+        )
+        for ep in _entry_points(GROUP.format(kind=kind), fresh=fresh)
+    ]
 
 
 def _check_kind(kind: str) -> None:
@@ -165,11 +233,13 @@ def _check_kind(kind: str) -> None:
         raise PlannerError(f"unknown planner kind '{kind}'", fix=did_you_mean(kind, KINDS))
 
 
-def available(kind: str) -> dict[str, PlannerSpec]:
-    """Every installed planner of ``kind`` by id, sorted; nothing is imported."""
+def available(kind: str, *, fresh: bool = False) -> dict[str, PlannerSpec]:
+    """Every installed planner of ``kind`` by id, sorted; nothing is imported.
+
+    ``fresh`` reads the installed metadata again instead of the last scan's."""
     _check_kind(kind)
     by_id: dict[str, list[PlannerSpec]] = {}
-    for spec in _scan(kind):
+    for spec in _scan(kind, fresh=fresh):
         by_id.setdefault(spec.id, []).append(spec)
     return {
         name: dataclasses.replace(specs[0], clashes=tuple(specs[1:]))
@@ -186,6 +256,8 @@ def specs(kind: str | None = None) -> list[PlannerSpec]:
 def spec(kind: str, name: str) -> PlannerSpec:
     """The installed planner ``name`` of ``kind``, or an error naming the known ones."""
     known = available(kind)
+    if name not in known:
+        known = available(kind, fresh=True)  # installed since the last scan?
     if name not in known:
         hint = did_you_mean(name, known) if known else "none is installed"
         raise PlannerError(f"unknown {kind} planner '{name}'", fix=hint)

@@ -1,0 +1,118 @@
+"""What start-up and sweeps skip, and that what they skip changes nothing.
+
+The registry reuses its scan of the installed metadata while the path entries stay as they
+were, and still sees a planner installed or removed since.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Callable
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from sass_bt.errors import PlannerError
+from sass_bt.planning import registry
+
+GREEDY = "planners.greedy:GreedyNearestFormation"
+LONG_AGO = 1_000_000_000_000_000_000  # 2001 in ns: a directory nobody touched since
+
+
+def install(site: Path, name: str, ids: list[str], *, keep_mtime: bool = True) -> None:
+    """A fake distribution ``name`` in ``site`` offering formation planners ``ids``."""
+    info = site / f"{name}-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text(
+        f"Metadata-Version: 2.1\nName: {name}\nVersion: 1.0\n", encoding="utf-8"
+    )
+    lines = ["[sass_bt.planners.formation]", *(f"{i} = {GREEDY}" for i in ids)]
+    (info / "entry_points.txt").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    if keep_mtime:
+        os.utime(site, ns=(LONG_AGO, LONG_AGO))
+
+
+@pytest.fixture
+def site(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """The only path entry, unchanged for years as far as its modification time says."""
+    import planners.greedy  # noqa: F401  (imported before sys.path is narrowed)
+
+    monkeypatch.setattr(sys, "path", [str(tmp_path)])
+    monkeypatch.setattr(registry, "_SCANS", {})
+    os.utime(tmp_path, ns=(LONG_AGO, LONG_AGO))
+    return tmp_path
+
+
+@pytest.fixture
+def scans(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """The groups ``importlib.metadata`` was asked for, in order."""
+    calls: list[str] = []
+    real: Callable[..., Any] = metadata.entry_points
+
+    def counting(**kwargs: Any) -> Any:
+        calls.append(kwargs.get("group", ""))
+        return real(**kwargs)
+
+    monkeypatch.setattr(metadata, "entry_points", counting)
+    return calls
+
+
+def test_an_unchanged_path_is_scanned_once(site: Path, scans: list[str]) -> None:
+    install(site, "lab_a", ["copy-a"])
+    for _ in range(3):
+        assert type(registry.create("formation", "copy-a")).__name__ == "GreedyNearestFormation"
+        assert list(registry.available("formation")) == ["copy-a"]
+    assert scans == ["sass_bt.planners.formation"]
+
+
+def test_a_planner_installed_later_is_found(site: Path, scans: list[str]) -> None:
+    install(site, "lab_a", ["copy-a"])
+    assert list(registry.available("formation")) == ["copy-a"]
+    # the directory's time put back: only the miss tells the registry to look again
+    install(site, "lab_b", ["copy-b"], keep_mtime=True)
+    assert registry.spec("formation", "copy-b").distribution == "lab_b"
+    assert list(registry.available("formation")) == ["copy-a", "copy-b"]
+    install(site, "lab_c", ["copy-c"], keep_mtime=False)  # the directory's time moved
+    assert list(registry.available("formation")) == ["copy-a", "copy-b", "copy-c"]
+
+
+def test_a_clash_installed_later_is_an_error(site: Path) -> None:
+    install(site, "lab_a", ["copy-a"])
+    assert registry.create("formation", "copy-a") is not None
+    install(site, "lab_b", ["copy-a"], keep_mtime=False)
+    with pytest.raises(PlannerError, match="registered more than once"):
+        registry.create("formation", "copy-a")
+
+
+def test_a_removed_planner_is_gone(site: Path) -> None:
+    install(site, "lab_a", ["copy-a"])
+    install(site, "lab_b", ["copy-b"])
+    assert list(registry.available("formation")) == ["copy-a", "copy-b"]
+    for path in sorted((site / "lab_b-1.0.dist-info").iterdir()):
+        path.unlink()
+    (site / "lab_b-1.0.dist-info").rmdir()
+    with pytest.raises(PlannerError, match="unknown formation planner 'copy-b'"):
+        registry.create("formation", "copy-b")
+    assert list(registry.available("formation")) == ["copy-a"]
+
+
+def test_a_directory_modified_just_now_is_scanned_again(site: Path, scans: list[str]) -> None:
+    install(site, "lab_a", ["copy-a"], keep_mtime=False)
+    for _ in range(3):
+        assert list(registry.available("formation")) == ["copy-a"]
+    assert len(scans) == 3  # its next change might not move its time: not trusted yet
+
+
+def test_entry_points_of_other_groups_are_reused_too(site: Path, scans: list[str]) -> None:
+    install(site, "lab_a", ["copy-a"])
+    group = "sass_bt.planners.formation"
+    for _ in range(2):
+        assert registry.resolve_entry_point(group, "copy-a", what="node").__name__ == (
+            "GreedyNearestFormation"
+        )
+    assert scans == [group]
+    with pytest.raises(PlannerError, match="unknown node 'copy-z'"):
+        registry.resolve_entry_point(group, "copy-z", what="node")
