@@ -8,6 +8,8 @@ robots moving simultaneously over ``t ∈ [0, 1]``; a static robot has ``d = (0,
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.sparse import coo_matrix
@@ -153,6 +155,18 @@ def step_toward(positions: ArrayLike, goals: ArrayLike, step: ArrayLike) -> Floa
     return delta * scale[:, None]
 
 
+def straight_step(
+    position: tuple[float, float], goal: tuple[float, float], step: float
+) -> tuple[float, float]:
+    """:func:`step_toward` for one robot, on Python floats: the same operations in the same
+    order (a robot's tree asks this every tick; numpy's cost per call would be most of it)."""
+    dx, dy = goal[0] - position[0], goal[1] - position[1]
+    distance = math.sqrt(dx * dx + dy * dy)
+    length = min(float(step), distance)
+    scale = length / distance if distance > 0.0 else 0.0
+    return (dx * scale, dy * scale)
+
+
 def resolve_safety(
     positions: ArrayLike, steps: ArrayLike, radii: ArrayLike, *, margin: float = 0.0
 ) -> tuple[FloatArray, NDArray[np.bool_]]:
@@ -288,6 +302,14 @@ def step_is_clear(
     """True if a disc of ``radius`` moving from ``position`` by ``step`` keeps more than
     ``margin`` clear of every static disc ``(x, y, r)`` in ``obstacles`` and of every disc
     at ``positions`` moving by ``steps`` at the same time."""
+    if (
+        type(obstacles) is tuple
+        and type(positions) is tuple
+        and len(obstacles) + len(positions) <= _SCALAR_CHECKS
+    ):
+        return _step_is_clear_scalar(
+            position, step, radius, obstacles, positions, steps, radii, margin
+        )
     p0 = np.asarray(position, dtype=float)
     d0 = np.asarray(step, dtype=float)
     if len(obstacles):
@@ -308,6 +330,49 @@ def step_is_clear(
             np.broadcast_to(p0, pos.shape), np.broadcast_to(d0, pos.shape), pos, stp
         )
         if np.any(np.asarray(gap) < rad + radius + margin):
+            return False
+    return True
+
+
+_SCALAR_CHECKS = 32
+"""Up to this many discs, :func:`step_is_clear` runs on Python floats: numpy's cost per
+call is then most of the check. Both paths do the same IEEE operations in the same order
+(``min_distance_during_motion`` element by element), so they answer alike to the bit."""
+
+
+def _swept_gap(
+    px: float, py: float, dx: float, dy: float, qx: float, qy: float, ex: float, ey: float
+) -> float:
+    """``min_distance_during_motion`` of one pair, on Python floats."""
+    rx, ry = px - qx, py - qy
+    vx, vy = dx - ex, dy - ey
+    speed2 = vx * vx + vy * vy
+    approach = -(rx * vx + ry * vy)
+    t = approach / speed2 if speed2 > 0.0 else 0.0
+    t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+    cx, cy = rx + t * vx, ry + t * vy
+    return math.sqrt(cx * cx + cy * cy)
+
+
+def _step_is_clear_scalar(
+    position: ArrayLike,
+    step: ArrayLike,
+    radius: float,
+    obstacles: tuple[tuple[float, float, float], ...],
+    positions: tuple[tuple[float, float], ...],
+    steps: tuple[tuple[float, float], ...] | FloatArray,
+    radii: tuple[float, ...] | FloatArray,
+    margin: float,
+) -> bool:
+    px, py = (float(v) for v in position)  # type: ignore[union-attr]
+    dx, dy = (float(v) for v in step)  # type: ignore[union-attr]
+    radius = float(radius)
+    for ox, oy, r in obstacles:
+        if _swept_gap(px, py, dx, dy, float(ox), float(oy), 0.0, 0.0) < float(r) + radius + margin:
+            return False
+    for (qx, qy), (ex, ey), r in zip(positions, steps, radii, strict=True):
+        gap = _swept_gap(px, py, dx, dy, float(qx), float(qy), float(ex), float(ey))
+        if gap < float(r) + radius + margin:
             return False
     return True
 

@@ -279,18 +279,16 @@ class PlanRoute(SassBehaviour):
     def update(self) -> S:
         io = self.io
         self._set_output("activity", "routing")
-        pos = io.position.copy()
-        goal = np.asarray(self.get_input("goal"), dtype=float)
-        step = geometry.step_toward(pos[None, :], goal[None, :], io.step_length)[0]
+        pos = io.position
+        gx, gy = self.get_input("goal")
+        goal = (float(gx), float(gy))
         me: RobotInfo = self.get_input("self")
         here = (float(pos[0]), float(pos[1]))
-        straight = (float(step[0]), float(step[1]))
+        straight = geometry.straight_step(here, goal, io.step_length)
         # Perception: is the straight step blocked by a disc that is not routing?
         statics = io.static_near((here,), _reach(io.radius, io.step_length))
         blocked = not _straight_is_free((me, here, straight), (), statics)
-        self._set_output(
-            "proposal", (me, here, straight, (float(goal[0]), float(goal[1])), blocked)
-        )
+        self._set_output("proposal", (me, here, straight, goal, blocked))
         return S.SUCCESS
 
 
@@ -539,9 +537,14 @@ def _straight_is_free(mine: tuple, others: tuple, obstacles: tuple) -> bool:
     me: RobotInfo = mine[0]
     if not others:
         return geometry.step_is_clear(mine[1], mine[2], me.radius, obstacles=obstacles)
-    pos, step, rad = _arrays(others)
     return geometry.step_is_clear(
-        mine[1], mine[2], me.radius, obstacles=obstacles, positions=pos, steps=step, radii=rad
+        mine[1],
+        mine[2],
+        me.radius,
+        obstacles=obstacles,
+        positions=tuple(p[1] for p in others),
+        steps=tuple(p[2] for p in others),
+        radii=tuple(p[0].radius for p in others),
     )
 
 

@@ -208,7 +208,9 @@ class RobotInterface:
 
     def adopt_plan(self, plan: Hashable) -> None:
         """Record which selection plan this robot acts on (to reconcile partitions)."""
-        self._sim.plan_of[self.index] = plan_digest(plan)
+        # A group acts on one plan object: digest it once per tick, not once per member.
+        digest, _ = self._sim.shared(("plan-digest", id(plan)), lambda: (plan_digest(plan), plan))
+        self._sim.plan_of[self.index] = digest
 
     def set_assignment(self, task: int, goal: Point | None) -> None:
         w = self._sim.world
