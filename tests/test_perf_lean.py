@@ -42,9 +42,48 @@ class Scripted(py_trees.behaviour.Behaviour):
         self.log.append((self.name, "terminate", new_status.name))
 
 
-# A tree shape: ("leaf", script) | (kind, params, children)
+class UpdateOnly(py_trees.behaviour.Behaviour):
+    """Overrides ``update`` alone: the lean tick skips py_trees' empty ``initialise`` and
+    ``terminate``; its log shows each update and its status as a parent sees it."""
+
+    def __init__(self, name: str, script: list[S], clock: list[int], log: list[Any]) -> None:
+        super().__init__(name=name)
+        self.script, self.clock, self.log = script, clock, log
+
+    def update(self) -> S:
+        self.log.append((self.name, "update", self.status.name))
+        return self.script[self.clock[0] % len(self.script)]
+
+
+class InitialiseOnly(UpdateOnly):
+    def initialise(self) -> None:
+        self.log.append((self.name, "init", self.status.name))
+
+
+class TerminateOnly(UpdateOnly):
+    def terminate(self, new_status: S) -> None:
+        self.log.append((self.name, "terminate", self.status.name, new_status.name))
+
+
+class OwnStop(Scripted):
+    """Overrides ``stop`` (py_trees advises against it; some nodes do)."""
+
+    def stop(self, new_status: S = S.INVALID) -> None:
+        self.log.append((self.name, "stop", self.status.name, new_status.name))
+        super().stop(new_status)
+
+
+LEAVES: dict[str, type] = {
+    "leaf": Scripted,
+    "update_only": UpdateOnly,
+    "initialise_only": InitialiseOnly,
+    "terminate_only": TerminateOnly,
+    "own_stop": OwnStop,
+}
+
+# A tree shape: (leaf kind, script, []) | (kind, params, children)
 scripts = st.lists(st.sampled_from(STATUSES), min_size=1, max_size=TICKS)
-leaf = scripts.map(lambda s: ("leaf", s, []))
+leaf = st.tuples(st.sampled_from(sorted(LEAVES)), scripts, st.just([]))
 
 
 def _extend(children: st.SearchStrategy[Any]) -> st.SearchStrategy[Any]:
@@ -68,8 +107,8 @@ def build(shape: Any, *, lean_nodes: bool, clock: list[int], log: list[Any], ns:
         counter[0] += 1
         name = f"n{counter[0]}"
         kind, param, children = node
-        if kind == "leaf":
-            return Scripted(name, param, clock, log)
+        if kind in LEAVES:
+            return typing.cast(py_trees.behaviour.Behaviour, LEAVES[kind](name, param, clock, log))
         kids = [make(c) for c in children]
         pick: Any = (lambda cls: lean.LEAN.get(cls, cls)) if lean_nodes else (lambda cls: cls)
         if kind in ("Sequence", "Selector"):

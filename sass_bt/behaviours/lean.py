@@ -9,8 +9,12 @@ debug f-strings (``Enum.__format__``) before calling ``logging.debug``, and deco
 tick their subtree with plain calls instead:
 
 - :func:`tick` runs one tick of any node: a lean node's ``_run``; a plain leaf (one that
-  keeps ``Behaviour.tick``) inline; anything else through its own ``tick()`` generator.
+  keeps ``Behaviour.tick``) inline, skipping the empty ``initialise``/``terminate`` its class
+  does not override; anything else through its own ``tick()`` generator.
 - :func:`stop` stops any node the same way.
+
+How to tick and stop the nodes of a class is looked up once per class (``_TICKS``,
+``_STOPS``); composites look their children's up there directly, one call a visit.
 
 Statuses, the order of ``initialise``/``update``/``terminate`` calls and ``current_child``
 are those of the stock classes (a property test ticks both side by side); what is dropped is
@@ -26,6 +30,7 @@ from collections.abc import Callable, Iterator
 import py_trees
 from py_trees import common
 
+from . import ports
 from .needs import LEVELS
 from .needs import NeedsPriority as _NeedsPriority
 from .reflexes import RestartOnChange as _RestartOnChange
@@ -36,23 +41,52 @@ SUCCESS = Status.SUCCESS
 FAILURE = Status.FAILURE
 INVALID = Status.INVALID
 Node = py_trees.behaviour.Behaviour
+_STORAGE_GET = py_trees.blackboard.Blackboard.storage.get
 
 _PLAIN_TICK = py_trees.behaviour.Behaviour.tick
 _PLAIN_STOP = py_trees.behaviour.Behaviour.stop
+_NO_INIT = py_trees.behaviour.Behaviour.initialise
+_NO_TERMINATE = py_trees.behaviour.Behaviour.terminate
 
 
 # ------------------------------------------------------------------ ticking any node
 
 
-def _tick_plain_leaf(node: Node) -> None:
-    """``Behaviour.tick`` without its logging and its ``list(Status)``."""
+def _plain_leaf(cls: type) -> tuple[Callable[[Node], None], Callable[[Node, Status], None]]:
+    """``Behaviour.tick`` and ``Behaviour.stop`` for leaves of ``cls``, without the logging
+    and the ``list(Status)``, and without calling an ``initialise`` or ``terminate`` that
+    ``cls`` does not override (py_trees' own do nothing)."""
+    init = cls.initialise is not _NO_INIT  # type: ignore[attr-defined]
+    term = cls.terminate is not _NO_TERMINATE  # type: ignore[attr-defined]
+
+    def run(node: Node) -> None:
+        if init and node.status is not RUNNING:
+            node.initialise()
+        new = node.update()
+        if new is not RUNNING:
+            if type(new) is not Status:
+                new = INVALID
+            if term:
+                node.terminate(new)
+        node.status = new
+
+    def halt(node: Node, new: Status) -> None:
+        if term:
+            node.terminate(new)
+        node.status = new
+
+    return run, halt
+
+
+def _own_stop_leaf(node: Node) -> None:
+    """``Behaviour.tick`` of a leaf that overrides ``stop``: its own ``stop`` is called."""
     if node.status is not RUNNING:
         node.initialise()
     new = node.update()
     if type(new) is not Status:
         new = INVALID
     if new is not RUNNING:
-        stop(node, new)
+        node.stop(new)
     node.status = new
 
 
@@ -61,52 +95,47 @@ def _tick_generic(node: Node) -> None:
         pass
 
 
-def _stop_plain_leaf(node: Node, new: Status) -> None:
-    node.terminate(new)
-    node.status = new
-
-
 def _stop_generic(node: Node, new: Status) -> None:
     node.stop(new)
 
 
-_TICKS: dict[type, Callable[[Node], None]] = {}
-_STOPS: dict[type, Callable[[Node, Status], None]] = {}
+class _Table(dict):
+    """Node class → how to tick (or stop) its nodes, filled in at a class's first visit."""
+
+    def __missing__(self, cls: type) -> Callable[..., None]:
+        _classify(cls)
+        return self[cls]
+
+
+_TICKS: dict[type, Callable[..., None]] = _Table()
+_STOPS: dict[type, Callable[..., None]] = _Table()
 
 
 def _classify(cls: type) -> None:
     run = getattr(cls, "_run", None)
-    if run is not None:
-        _TICKS[cls] = run
-        _STOPS[cls] = cls.stop  # type: ignore[attr-defined]
+    if run is not None:  # a lean node: its helpers directly where its methods only relay
+        _TICKS[cls] = _DIRECT.get(run, run)
+        halt = cls.stop  # type: ignore[attr-defined]
+        _STOPS[cls] = _DIRECT.get(halt, halt)
         return
-    plain = not issubclass(cls, (py_trees.composites.Composite, py_trees.decorators.Decorator))
-    _TICKS[cls] = (
-        _tick_plain_leaf if plain and cls.tick is _PLAIN_TICK else _tick_generic  # type: ignore[attr-defined]
-    )
-    _STOPS[cls] = (
-        _stop_plain_leaf if plain and cls.stop is _PLAIN_STOP else _stop_generic  # type: ignore[attr-defined]
-    )
+    if issubclass(cls, (py_trees.composites.Composite, py_trees.decorators.Decorator)):
+        _TICKS[cls], _STOPS[cls] = _tick_generic, _stop_generic
+        return
+    ticks, stops = _plain_leaf(cls)
+    if cls.stop is not _PLAIN_STOP:  # type: ignore[attr-defined]
+        ticks, stops = _own_stop_leaf, _stop_generic
+    _TICKS[cls] = ticks if cls.tick is _PLAIN_TICK else _tick_generic  # type: ignore[attr-defined]
+    _STOPS[cls] = stops
 
 
 def tick(node: Node) -> None:
     """One tick of ``node`` and its subtree (the statuses stock py_trees would give)."""
-    cls = type(node)
-    run = _TICKS.get(cls)
-    if run is None:
-        _classify(cls)
-        run = _TICKS[cls]
-    run(node)
+    _TICKS[type(node)](node)
 
 
 def stop(node: Node, new: Status) -> None:
     """``node.stop(new)``, without the stock debug formatting where the class allows."""
-    cls = type(node)
-    halt = _STOPS.get(cls)
-    if halt is None:
-        _classify(cls)
-        halt = _STOPS[cls]
-    halt(node, new)
+    _STOPS[type(node)](node, new)
 
 
 class _Lean:
@@ -132,7 +161,7 @@ def _stop_composite(node: py_trees.composites.Composite, new: Status) -> None:
         node.current_child = None
         for child in node.children:
             if child.status is not INVALID:
-                stop(child, new)
+                _STOPS[type(child)](child, new)
     node.terminate(new)
     node.status = new
 
@@ -150,7 +179,7 @@ class Sequence(_Lean, py_trees.composites.Sequence):
             self.current_child = children[0] if children else None
             for child in children:
                 if child.status is not INVALID:
-                    stop(child, INVALID)
+                    _STOPS[type(child)](child, INVALID)
             self.initialise()
         elif self.memory and self.current_child is not None:
             index = children.index(self.current_child)
@@ -162,13 +191,13 @@ class Sequence(_Lean, py_trees.composites.Sequence):
             return
         last = len(children) - 1
         for child in children[index:]:
-            tick(child)
+            _TICKS[type(child)](child)
             status = child.status
             if status is not SUCCESS:
                 if not self.memory:
                     for later in children[index + 1 :]:
                         if later.status is not INVALID:
-                            stop(later, INVALID)
+                            _STOPS[type(later)](later, INVALID)
                 if status is not RUNNING:
                     _stop_composite(self, status)
                 else:
@@ -200,12 +229,12 @@ class Selector(_Lean, py_trees.composites.Selector):
             index = children.index(self.current_child)
             for child in children[:index]:
                 if child.status is not INVALID:
-                    stop(child, INVALID)
+                    _STOPS[type(child)](child, INVALID)
         else:
             index = 0
         previous = self.current_child
         for child in children[index:]:
-            tick(child)
+            _TICKS[type(child)](child)
             status = child.status
             if status is RUNNING or status is SUCCESS:
                 self.current_child = child
@@ -213,7 +242,7 @@ class Selector(_Lean, py_trees.composites.Selector):
                     passed = False
                     for other in children:
                         if passed and other.status is not INVALID:
-                            stop(other, INVALID)
+                            _STOPS[type(other)](other, INVALID)
                         passed = passed or other is child
                 if status is SUCCESS:
                     _stop_composite(self, status)
@@ -230,9 +259,20 @@ class NeedsPriority(_Lean, _NeedsPriority, register=False):
     def stop(self, new_status: Status = INVALID) -> None:
         for child in self.children:
             if child.status is RUNNING:
-                stop(child, INVALID)
+                _STOPS[type(child)](child, INVALID)
         self.current_child = None
         _stop_composite(self, new_status)
+
+    _met: tuple[tuple[str, typing.Any], ...] | None = None
+    """Each level's ``(storage key, default)``, lowest first; None: read through ports."""
+
+    def setup_ports(self, *args: typing.Any, **kwargs: typing.Any) -> None:
+        super().setup_ports(*args, **kwargs)
+        names = [f"{level}_met" for level in LEVELS[:-1]]
+        direct = not ports.debugging() and all(p in self._in_defaults for p in names)
+        self._met = (
+            tuple((self._in_keys[p], self._in_defaults[p]) for p in names) if direct else None
+        )
 
     def _run(self) -> None:
         if self.status is not RUNNING:
@@ -240,10 +280,18 @@ class NeedsPriority(_Lean, _NeedsPriority, register=False):
         children = self.children
         n = len(children)
         chosen = n - 1
-        for i in range(min(n - 1, len(LEVELS) - 1)):
-            if not self.get_input(f"{LEVELS[i]}_met"):
-                chosen = i
-                break
+        met = self._met
+        if met is None:
+            for i in range(min(n - 1, len(LEVELS) - 1)):
+                if not self.get_input(f"{LEVELS[i]}_met"):
+                    chosen = i
+                    break
+        else:
+            for i in range(min(n - 1, len(met))):
+                key, default = met[i]
+                if not _STORAGE_GET(key, default):
+                    chosen = i
+                    break
         if n == 0:
             self.stop(SUCCESS)
             return
@@ -254,8 +302,8 @@ class NeedsPriority(_Lean, _NeedsPriority, register=False):
         child = children[chosen]
         for other in children:
             if other is not child and other.status is RUNNING:
-                stop(other, INVALID)
-        tick(child)
+                _STOPS[type(other)](other, INVALID)
+        _TICKS[type(child)](child)
         self.current_child = child
         if child.status is RUNNING:
             self.status = RUNNING
@@ -271,9 +319,9 @@ def _stop_decorator(node: py_trees.decorators.Decorator, new: Status) -> None:
     node.terminate(new)
     child = node.decorated
     if new is INVALID:
-        stop(child, new)
+        _STOPS[type(child)](child, new)
     if child.status is RUNNING:
-        stop(child, INVALID)
+        _STOPS[type(child)](child, INVALID)
     node.status = new
 
 
@@ -281,12 +329,12 @@ def _run_decorator(node: py_trees.decorators.Decorator) -> None:
     """``Decorator.tick``: tick the child, then the decorator's own ``update``."""
     if node.status is not RUNNING:
         node.initialise()
-    tick(node.decorated)
+    _TICKS[type(node.decorated)](node.decorated)
     new = node.update()
     if type(new) is not Status:
         new = INVALID
     if new is not RUNNING:
-        node.stop(new)
+        _STOPS[type(node)](node, new)
     node.status = new
 
 
@@ -326,10 +374,18 @@ class RestartOnChange(_LeanDecorator, _RestartOnChange, register=False):
         epoch = self.get_input("epoch")
         if epoch != self._seen:
             if self.decorated.status is not INVALID:
-                stop(self.decorated, INVALID)
+                _STOPS[type(self.decorated)](self.decorated, INVALID)
             self._seen = epoch
         _run_decorator(self)
 
+
+_DIRECT: dict[Callable[..., None], Callable[..., None]] = {
+    Sequence.stop: _stop_composite,
+    Selector.stop: _stop_composite,
+    _LeanDecorator.stop: _stop_decorator,
+    _LeanDecorator._run: _run_decorator,
+}
+"""A lean method that only calls a helper → that helper (one call less a visit)."""
 
 LEAN: dict[type, type] = {
     py_trees.composites.Sequence: Sequence,

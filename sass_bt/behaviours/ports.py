@@ -3,12 +3,14 @@
 ``PortsMixin`` declares the ports, resolves remaps and literals and registers every key
 with the blackboard; this mixin then keeps each port's resolved storage key and reads and
 writes ``Blackboard.storage`` directly. Port types are checked when a tree is loaded, and
-on every write when ``SASS_CHECK_PORTS=1`` is set (the test suite sets it).
+on every write when ``SASS_CHECK_PORTS=1`` is set (the test suite sets it), which also
+refuses a node's write to one of its input ports.
 """
 
 from __future__ import annotations
 
 import contextlib
+import copy
 import os
 from collections.abc import Iterator
 from typing import Any
@@ -19,6 +21,8 @@ from py_trees.ports import PortInformation as Port
 from py_trees.ports_utils import is_instance_of_type
 
 _STORAGE = py_trees.blackboard.Blackboard.storage
+_STORAGE_GET = _STORAGE.get
+_MISSING: Any = object()
 
 # ------------------------------------------------------------------------ robot ports
 # What a robot's tree tells its world (and the trace): written through output ports like any
@@ -78,22 +82,55 @@ def debug_blackboard(*, stream_size: int = 10_000) -> Iterator[py_trees.blackboa
         py_trees.blackboard.Blackboard.activity_stream = before[1]
 
 
+_CONCRETE: set[type] = set()
+"""Node classes py_trees has already found concrete (their ports declared)."""
+
+
 class FastPortsMixin(PortsMixin):
-    """Abstract (declares no ports): the fast path for any ports-enabled node."""
+    """Abstract (declares no ports): the fast path for any ports-enabled node.
+
+    ``setup_ports`` leaves each port's storage key in ``_in_keys`` / ``_out_keys`` and each
+    input's immutable default in ``_in_defaults``, so a read is two dictionary lookups, a
+    read of an unwritten key with a default one more (no exception), a write one lookup.
+    """
 
     _port_keys: dict[str, str]
+    _in_keys: dict[str, str]
+    _out_keys: dict[str, str]
+    _in_defaults: dict[str, Any]
+
+    def __init__(self, *args: Any, behaviour_class_name: str | None = None, **kwargs: Any) -> None:
+        cls = type(self)
+        if cls not in _CONCRETE:  # py_trees refuses an abstract class (a scan of dir(cls))
+            super().__init__(*args, behaviour_class_name=behaviour_class_name, **kwargs)
+            _CONCRETE.add(cls)
+            return
+        # PortsMixin.__init__ without that scan, which costs more than the rest of a node.
+        super(PortsMixin, self).__init__(*args, **kwargs)
+        self._blackboard_client = None
+        self._subtree_namespace = None
+        self._ports_logger = None
+        self._behaviour_class_name = (
+            behaviour_class_name if behaviour_class_name is not None else cls.__name__
+        )
 
     def setup_ports(
         self, port_remappings: dict | None = None, subtree_namespace: str = "/", logger: Any = None
     ) -> None:
         self._check = _check_writes()
-        self._port_keys = {}
+        self._port_keys = self._in_keys = self._out_keys = {}
+        self._in_defaults = {}
         super().setup_ports(
             port_remappings=port_remappings, subtree_namespace=subtree_namespace, logger=logger
         )
-        self._port_keys = {
-            port: self._get_blackboard_key(port)
-            for port in (*self.input_ports(), *self.output_ports())
+        key = self._get_blackboard_key
+        self._in_keys = {port: key(port) for port in self.input_ports()}
+        self._out_keys = {port: key(port) for port in self.output_ports()}
+        self._port_keys = {**self._in_keys, **self._out_keys}
+        self._in_defaults = {
+            port: info.default_value
+            for port, info in self.input_ports().items()
+            if info.has_default and isinstance(info.default_value, _IMMUTABLE)
         }
         if _debugging:  # this node's ports go through its Client (debug_blackboard)
             self.get_input = self._client_get_input  # type: ignore[method-assign]
@@ -112,11 +149,7 @@ class FastPortsMixin(PortsMixin):
     def _client_set_output(self, port_name: str, value: Any) -> None:
         """:meth:`_set_output` through the Client: a write to an input port raises."""
         if self._check and port_name in self.output_ports():
-            want = self.output_ports()[port_name].data_type
-            if not is_instance_of_type(value, want):
-                raise TypeError(
-                    f"{self.name}: value {value!r} of port '{port_name}' is not of type {want}"
-                )
+            self._check_type(port_name, value)
         self.blackboard_client.set(port_name, value)
 
     def port_key(self, port_name: str) -> str:
@@ -125,29 +158,59 @@ class FastPortsMixin(PortsMixin):
 
     def get_input(self, port_name: str, default: Any = None) -> Any:
         try:
-            return _STORAGE[self._port_keys[port_name]]
+            value = _STORAGE_GET(self._in_keys[port_name], _MISSING)
         except KeyError:
-            if port_name not in self.input_ports():
-                raise KeyError(f"{self.name}: input port '{port_name}' not defined") from None
+            return self._no_input_port(port_name)
+        if value is not _MISSING:
+            return value
         if default is not None:
             return default
+        value = self._in_defaults.get(port_name, _MISSING)
+        if value is not _MISSING:
+            return value
         info = self.input_ports()[port_name]
-        if info.has_default:
-            value = info.default_value
-            return value if isinstance(value, _IMMUTABLE) else type(value)(value)
+        if info.has_default:  # a mutable default: a copy, as py_trees gives
+            return copy.deepcopy(info.default_value)
         raise NoDataAvailable(
             f"{self.name}: input port '{port_name}' (mapped to "
-            f"'{self._port_keys[port_name]}') has no data available."
+            f"'{self._in_keys[port_name]}') has no data available."
         )
 
+    def _no_input_port(self, port_name: str) -> Any:
+        """A read of a port that is not an input (before ``setup_ports``, or an output)."""
+        if port_name in self._out_keys:  # reading back one's own output, as before
+            return _STORAGE[self._out_keys[port_name]]
+        raise KeyError(f"{self.name}: input port '{port_name}' not defined") from None
+
     def _set_output(self, port_name: str, value: Any) -> None:
-        if port_name not in self._port_keys:  # seeding defaults inside setup_ports
-            super()._set_output(port_name, value)
+        key = self._out_keys.get(port_name)
+        if key is None:
+            self._set_other(port_name, value)
             return
         if self._check:
-            want = self.output_ports()[port_name].data_type
-            if not is_instance_of_type(value, want):
-                raise TypeError(
-                    f"{self.name}: value {value!r} of port '{port_name}' is not of type {want}"
-                )
-        _STORAGE[self._port_keys[port_name]] = value
+            self._check_type(port_name, value)
+        _STORAGE[key] = value
+
+    def _set_other(self, port_name: str, value: Any) -> None:
+        """A write to a name that is no output port: while seeding the outputs' defaults
+        inside ``setup_ports``, or a node's bug (refused when ``SASS_CHECK_PORTS`` is set)."""
+        if not self._port_keys:  # seeding defaults inside setup_ports
+            super()._set_output(port_name, value)
+            return
+        if port_name in self._in_keys and not self._check:
+            _STORAGE[self._in_keys[port_name]] = value  # unchecked: let the write through
+            return
+        outputs = ", ".join(sorted(self._out_keys)) or "none"
+        if port_name in self._in_keys:
+            raise AttributeError(
+                f"{self.name}: does not have write access to its input port '{port_name}' "
+                f"(write to one of its output ports: {outputs})"
+            )
+        raise KeyError(f"{self.name}: output port '{port_name}' not defined (outputs: {outputs})")
+
+    def _check_type(self, port_name: str, value: Any) -> None:
+        want = self.output_ports()[port_name].data_type
+        if not is_instance_of_type(value, want):
+            raise TypeError(
+                f"{self.name}: value {value!r} of port '{port_name}' is not of type {want}"
+            )

@@ -1,0 +1,120 @@
+"""The fast port path reads and writes what py_trees' own ports would, and refuses what
+they refuse: defaults, missing data, unknown ports, writes to an input port."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import py_trees
+import pytest
+from py_trees.ports import NoDataAvailable, PortsMixin
+from py_trees.ports import PortInformation as Port
+
+from sass_bt.behaviours import ports
+
+STORAGE = py_trees.blackboard.Blackboard.storage
+
+
+class Probe(ports.FastPortsMixin, py_trees.behaviour.Behaviour, register=False):
+    """Every kind of input a node can have, and one output."""
+
+    INPUT_PORTS = {
+        "wired": Port(int, description="remapped, written by the test"),
+        "number": Port(float, default_value=2.5, description="immutable default"),
+        "items": Port(list, default_value=[1, 2], description="mutable default"),
+        "needed": Port(int, description="no default"),
+        "literal": Port(float, description="a constant of the tree file"),
+    }
+    OUTPUT_PORTS = {
+        "out": Port(int, description="written"),
+        "seeded": Port(str, default_value="start", description="seeded at setup"),
+    }
+
+    def update(self) -> py_trees.common.Status:
+        return py_trees.common.Status.SUCCESS
+
+
+class StockProbe(PortsMixin, py_trees.behaviour.Behaviour, register=False):
+    INPUT_PORTS = Probe.INPUT_PORTS
+    OUTPUT_PORTS = Probe.OUTPUT_PORTS
+
+    def update(self) -> py_trees.common.Status:
+        return py_trees.common.Status.SUCCESS
+
+
+REMAPS = {"wired": "/p/wired", "out": "/p/out", "literal": "__const_0__DOT__5"}
+
+
+def _pair() -> tuple[Any, Any]:
+    fast, stock = Probe(name="fast"), StockProbe(name="stock")
+    fast.setup_ports(port_remappings=dict(REMAPS), subtree_namespace="/p")
+    stock.setup_ports(port_remappings=dict(REMAPS), subtree_namespace="/p")
+    return fast, stock
+
+
+def test_reads_are_those_of_py_trees_ports() -> None:
+    fast, stock = _pair()
+    STORAGE["/p/wired"] = 7
+    for name in ("wired", "number", "items", "literal"):
+        assert fast.get_input(name) == stock.get_input(name), name
+    assert fast.get_input("literal") == 0.5
+    assert fast.get_input("number") == 2.5
+    assert fast.get_input("needed", default=4) == stock.get_input("needed", default=4) == 4
+    # a mutable default is a fresh copy each read: mutating it changes no declaration
+    fast.get_input("items").append(3)
+    assert fast.get_input("items") == [1, 2]
+    assert Probe.INPUT_PORTS["items"].default_value == [1, 2]
+    # written data wins over the default
+    STORAGE[fast.port_key("number")] = 9.0
+    assert fast.get_input("number") == 9.0
+    # seeded output default
+    assert STORAGE[fast.port_key("seeded")] == "start"
+
+
+def test_missing_data_and_unknown_ports_are_errors() -> None:
+    fast, _ = _pair()
+    with pytest.raises(NoDataAvailable, match="fast: input port 'needed'"):
+        fast.get_input("needed")
+    with pytest.raises(KeyError, match="input port 'nope' not defined"):
+        fast.get_input("nope")
+
+
+def test_writes_go_to_the_output_key_type_checked() -> None:
+    fast, _ = _pair()
+    fast._set_output("out", 3)
+    assert STORAGE["/p/out"] == 3
+    with pytest.raises(TypeError, match="port 'out' is not of type"):
+        fast._set_output("out", "three")
+    with pytest.raises(KeyError, match="output port 'nope' not defined"):
+        fast._set_output("nope", 1)
+
+
+def test_a_write_to_an_input_port_is_refused_when_checking() -> None:
+    fast, _ = _pair()
+    STORAGE["/p/wired"] = 7
+    with pytest.raises(AttributeError, match="does not have write access to its input port"):
+        fast._set_output("wired", 8)
+    assert STORAGE["/p/wired"] == 7
+
+
+def test_without_checking_a_write_to_an_input_port_goes_through(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.delenv("SASS_CHECK_PORTS", raising=False)
+    fast, _ = _pair()
+    fast._set_output("wired", 8)
+    assert STORAGE["/p/wired"] == 8
+
+
+def test_a_fast_node_is_built_like_a_py_trees_one() -> None:
+    first, second, stock = Probe(name="a"), Probe(name="b"), StockProbe(name="c")
+    assert set(vars(first)) == set(vars(second)) == set(vars(stock))
+    assert second.behaviour_class_name == "Probe"
+    assert Probe(name="d", behaviour_class_name="Alias").behaviour_class_name == "Alias"
+
+    class Abstract(ports.FastPortsMixin, py_trees.behaviour.Behaviour, register=False):
+        pass
+
+    for _ in range(2):  # refused every time, not only the first
+        with pytest.raises(TypeError, match="abstract class Abstract"):
+            Abstract(name="x")
