@@ -1,20 +1,26 @@
 """What start-up and sweeps skip, and that what they skip changes nothing.
 
 The registry reuses its scan of the installed metadata while the path entries stay as they
-were, and still sees a planner installed or removed since.
+were, and still sees a planner installed or removed since; small graphs get their
+components from a union-find, with scipy's labels.
 """
 
 from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
+from numpy.typing import NDArray
+from scipy import sparse
+from scipy.sparse import csgraph
 
+from sass_bt.comm import graph as comm_graph
 from sass_bt.errors import PlannerError
 from sass_bt.planning import registry
 
@@ -116,3 +122,65 @@ def test_entry_points_of_other_groups_are_reused_too(site: Path, scans: list[str
     assert scans == [group]
     with pytest.raises(PlannerError, match="unknown node 'copy-z'"):
         registry.resolve_entry_point(group, "copy-z", what="node")
+
+
+# --------------------------------------------------------------------------- components
+
+
+def random_graphs(count: int) -> Iterator[tuple[str, sparse.csr_array]]:
+    """Small graphs of every kind ``components`` is given: directed or not, with self-loops,
+    explicit zeros, empty and complete."""
+    rng = np.random.default_rng(12)
+    for k in range(count):
+        n = int(rng.integers(1, 45))
+        dense = rng.random((n, n)) < rng.uniform(0.0, 0.35)
+        kind = ["directed", "undirected", "undirected, loop-free"][k % 3]
+        if kind != "directed":
+            dense |= dense.T
+        if kind == "undirected, loop-free":
+            np.fill_diagonal(dense, False)
+        graph = sparse.csr_array(dense)
+        if k % 7 == 0 and graph.nnz:
+            graph.data[rng.integers(graph.nnz)] = False  # an explicit zero is still a link
+        yield kind, graph
+    yield "complete", comm_graph.unit_disk_graph(rng.uniform(0, 10, (8, 2)), 100.0)
+    yield "empty", sparse.csr_array((5, 5), dtype=bool)
+
+
+def scipy_labels(graph: sparse.csr_array, *, symmetric: bool) -> NDArray[np.int32]:
+    """What :func:`components` returned before it had a small-graph path."""
+    if symmetric:
+        weights = sparse.csr_matrix(
+            (np.ones(graph.nnz), graph.indices, graph.indptr), shape=graph.shape
+        )
+        _, labels = csgraph.connected_components(weights, directed=True, connection="strong")
+    else:
+        _, labels = csgraph.connected_components(graph, directed=False)
+    return labels.astype(np.int32)
+
+
+def test_small_graphs_get_scipys_labels_in_scipys_numbering() -> None:
+    checked = 0
+    for kind, graph in random_graphs(600):
+        got = comm_graph.components(graph)
+        assert got.dtype == np.int32
+        np.testing.assert_array_equal(got, scipy_labels(graph, symmetric=False), err_msg=kind)
+        canonical = comm_graph.as_adjacency(graph)
+        symmetric = comm_graph.components(canonical, symmetric=True)
+        # a graph that breaks the symmetry promise, too, is labelled as scipy labels it
+        np.testing.assert_array_equal(symmetric, scipy_labels(canonical, symmetric=True))
+        checked += graph.shape[0] + graph.nnz <= comm_graph.SMALL_GRAPH
+    assert checked > 500
+
+
+def test_groups_of_small_and_large_graphs_are_the_same_arrays(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    rng = np.random.default_rng(5)
+    cases = [(int(n), rng.integers(0, n, (int(rng.integers(0, 40)), 2))) for n in range(1, 60)]
+    small = [comm_graph.groups(n, pairs, min_size=1 + n % 2) for n, pairs in cases]
+    monkeypatch.setattr(comm_graph, "SMALL_GRAPH", 0)  # every graph through scipy
+    large = [comm_graph.groups(n, pairs, min_size=1 + n % 2) for n, pairs in cases]
+    assert sum(len(sets) for sets in small) > 200
+    for got, want in zip(small, large, strict=True):
+        assert [(s.tolist(), s.dtype) for s in got] == [(s.tolist(), s.dtype) for s in want]

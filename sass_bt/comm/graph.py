@@ -132,6 +132,7 @@ def components(
     ``symmetric=True`` promises a canonical symmetric graph without self-loops (what
     ``as_adjacency`` returns for an undirected graph). It is then labelled without building the
     transpose, which is most of the cost: this runs once per DCM exchange, i.e. every tick.
+    A small graph (:data:`SMALL_GRAPH`) is labelled in Python, with scipy's numbering.
     """
     graph = adjacency if isinstance(adjacency, sparse.csr_array) else sparse.csr_array(adjacency)
     n = graph.shape[0]
@@ -140,10 +141,18 @@ def components(
     if not symmetric:
         if graph.nnz == n * (n - 1) and graph.has_canonical_format and _loop_free(graph):
             return np.zeros(n, dtype=np.int32)  # every off-diagonal link, each once
+    elif graph.nnz == n * (n - 1):  # complete graph: the paper's fully connected runs
+        return np.zeros(n, dtype=np.int32)
+    if n + graph.nnz <= SMALL_GRAPH:
+        rows = np.repeat(np.arange(n), np.diff(graph.indptr)).tolist()
+        cols = graph.indices.tolist()
+        # scipy's strong components of a graph that breaks the promise are not its
+        # components: such a graph (a caller's mistake) goes to scipy as before
+        if not symmetric or _symmetric(rows, cols):
+            return np.array(_labels(n, rows, cols), dtype=np.int32)
+    if not symmetric:
         _, labels = csgraph.connected_components(graph, directed=False)
         return labels.astype(np.int32, copy=False)
-    if graph.nnz == n * (n - 1):  # complete graph: the paper's fully connected runs
-        return np.zeros(n, dtype=np.int32)
     # On a symmetric graph the strong components are the components. A float csr_matrix is
     # what csgraph works on internally, so handing it one skips a validating copy.
     weights = sparse.csr_matrix(
@@ -151,6 +160,43 @@ def components(
     )
     _, labels = csgraph.connected_components(weights, directed=True, connection="strong")
     return labels.astype(np.int32, copy=False)
+
+
+SMALL_GRAPH = 1000
+"""Nodes plus stored links up to which :func:`components` labels in Python: scipy's call
+costs 200–450 µs whatever the size, more than a union-find over a 20-robot fleet."""
+
+
+def _labels(n: int, rows: list[int], cols: list[int]) -> list[int]:
+    """Component labels by union-find over the links ``rows[k]``–``cols[k]``, numbered as
+    scipy numbers them: in the order of each component's smallest member."""
+    parent = list(range(n))
+    for i, j in zip(rows, cols, strict=True):
+        while parent[i] != i:
+            parent[i] = i = parent[parent[i]]
+        while parent[j] != j:
+            parent[j] = j = parent[parent[j]]
+        if i < j:
+            parent[j] = i  # the smaller root stays: a root is its set's smallest member
+        elif j < i:
+            parent[i] = j
+    labels = [0] * n
+    count = 0
+    for k in range(n):
+        root = k
+        while parent[root] != root:
+            root = parent[root]
+        if root == k:  # a root is its component's smallest member: met before the rest
+            labels[k] = count
+            count += 1
+        else:
+            labels[k] = labels[root]
+    return labels
+
+
+def _symmetric(rows: list[int], cols: list[int]) -> bool:
+    links = set(zip(rows, cols, strict=True))
+    return all((j, i) in links for i, j in links)
 
 
 def _loop_free(graph: sparse.csr_array) -> bool:
@@ -188,8 +234,9 @@ def groups(n: int, pairs: ArrayLike, *, min_size: int = 1) -> list[NDArray[np.in
     """The connected sets of at least ``min_size`` members of the graph on ``0 … n−1`` whose
     edges are ``pairs``: each set ascending, the list by smallest member.
 
-    The one connected-components routine (:func:`components`, scipy's) for every graph
-    given as pairs, e.g. conflict sets.
+    The one connected-components routine (:func:`components`: scipy's, or below
+    :data:`SMALL_GRAPH` the same labels by union-find) for every graph given as pairs, e.g.
+    conflict sets.
     """
     edges = np.asarray(pairs, dtype=np.intp).reshape(-1, 2)
     if len(edges) and (edges.min() < 0 or edges.max() >= n):
@@ -203,6 +250,11 @@ def groups(n: int, pairs: ArrayLike, *, min_size: int = 1) -> list[NDArray[np.in
         whole = n == 2 and bool(linked.any())
         sets = [np.arange(n, dtype=np.intp)] if whole else [np.array([k]) for k in range(n)]
         return [members.astype(np.intp) for members in sets if len(members) >= min_size]
+    if n + 2 * len(edges) <= SMALL_GRAPH:
+        members: list[list[int]] = [[] for _ in range(n)]
+        for k, label in enumerate(_labels(n, edges[:, 0].tolist(), edges[:, 1].tolist())):
+            members[label].append(k)
+        return [np.array(m, dtype=np.intp) for m in members if m and len(m) >= min_size]
     adjacency = sparse.csr_array(
         (np.ones(len(edges), dtype=bool), (edges[:, 0], edges[:, 1])), shape=(n, n)
     )
