@@ -9,6 +9,7 @@ robots moving simultaneously over ``t ∈ [0, 1]``; a static robot has ``d = (0,
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -355,8 +356,8 @@ def _swept_gap(
 
 
 def _step_is_clear_scalar(
-    position: ArrayLike,
-    step: ArrayLike,
+    position: Any,
+    step: Any,
     radius: float,
     obstacles: tuple[tuple[float, float, float], ...],
     positions: tuple[tuple[float, float], ...],
@@ -364,8 +365,8 @@ def _step_is_clear_scalar(
     radii: tuple[float, ...] | FloatArray,
     margin: float,
 ) -> bool:
-    px, py = (float(v) for v in position)  # type: ignore[union-attr]
-    dx, dy = (float(v) for v in step)  # type: ignore[union-attr]
+    px, py = float(position[0]), float(position[1])
+    dx, dy = float(step[0]), float(step[1])
     radius = float(radius)
     for ox, oy, r in obstacles:
         if _swept_gap(px, py, dx, dy, float(ox), float(oy), 0.0, 0.0) < float(r) + radius + margin:

@@ -271,6 +271,36 @@ def plan_digest(plan: object) -> int:
     return int.from_bytes(raw, "big", signed=True)
 
 
+def ranking_digest(ranked: Sequence[object], tasks: object = None) -> int:
+    """The identity of a ranking (and the tasks it is for) that every process computes alike.
+
+    blake2b over the items' own :func:`plan_digest` values in order, then the tasks': equal
+    rankings digest equal, and each item is digested once however many robots rank it (a
+    swarm's robots each rank the same thousand data in their own order at a selection).
+    """
+    if len(_ITEM_DIGESTS) >= _MEMO_ROWS:
+        _ITEM_DIGESTS.clear()
+    parts = [_item_digest(item) for item in ranked]
+    parts.append(b"|")
+    if tasks is not None:
+        parts.append(_item_digest(tasks))
+    raw = hashlib.blake2b(b"".join(parts), digest_size=8).digest()
+    return int.from_bytes(raw, "big", signed=True)
+
+
+_ITEM_DIGESTS: dict[int, tuple[object, bytes]] = {}
+"""Item digests by identity; each entry keeps its item alive, so no identity is reused."""
+
+
+def _item_digest(item: object) -> bytes:
+    hit = _ITEM_DIGESTS.get(id(item))
+    if hit is not None:
+        return hit[1]
+    raw = plan_digest(item).to_bytes(8, "big", signed=True)
+    _ITEM_DIGESTS[id(item)] = (item, raw)
+    return raw
+
+
 _PLAIN = frozenset({int, float, bool, str, bytes, type(None)})
 _FIELDS: dict[type, tuple[str, ...]] = {}
 

@@ -11,7 +11,7 @@ from scipy.spatial import cKDTree
 from .. import formation, geometry
 from ..negotiation import (
     ROUTE_MARGIN,
-    plan_digest,
+    ranking_digest,
     rectangle_conflict_sets,
     routing_conflict_sets,
     sort_queue,
@@ -48,7 +48,7 @@ def _shared_ranking(
     """
 
     def compute() -> tuple[tuple[RobotInfo, ...], tuple[int, ...], int, object]:
-        digest = plan_digest(ranked if tasks is None else (ranked, tasks))
+        digest = ranking_digest(ranked, tasks)
         return ranked, _ids(ranked), digest, tasks
 
     key = ("ranking", tuple(map(id, ranked)), id(tasks))
@@ -368,6 +368,8 @@ class _RouteBoard:
         self._pairs: list[tuple[int, int]] | None = None
         self._pairs_of: dict[tuple[int, ...], list[tuple[int, int]]] = {}
         self._tree: cKDTree | None = None
+        self._row_at: dict[tuple[float, float], int] = {}
+        self._rows: dict[float, Any] = {}
 
     def conflict_set(self, me: int, mine_set: tuple[int, ...]) -> tuple:
         """The proposals of ``mine_set``; under broadcast, members of a set plan (the
@@ -402,17 +404,35 @@ class _RouteBoard:
                 for p in known
                 if p[0].id not in mine_set and abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near
             )
-        if self._tree is None:
-            self._tree = cKDTree(np.array([p[1] for p in known], dtype=float))
-        # The tree's Chebyshev ball, a little wider, finds the candidates; the test above
-        # then decides each one exactly as the scan would.
-        rows = sorted(self._tree.query_ball_point((x, y), near * (1 + 1e-9) + 1e-9, p=np.inf))
         found = []
-        for i in rows:
+        for i in self._candidates(x, y, near):
             p = known[i]
             if p[0].id not in mine_set and abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near:
                 found.append(p)
         return tuple(found)
+
+    def _candidates(self, x: float, y: float, near: float) -> list[int]:
+        """Rows of the proposals within ``near`` (a hair more) of (x, y) on both axes.
+
+        The first question for a reach answers it for every proposal's own position at
+        once (one k-d query for all rows); other points are queried alone. The exact test
+        of :meth:`others` then decides each candidate as a scan would.
+        """
+        if self._tree is None:
+            xy = [p[1] for p in self.known]
+            self._tree = cKDTree(np.array(xy, dtype=float))
+            self._row_at = {(float(a), float(b)): i for i, (a, b) in enumerate(xy)}
+        wide = near * (1 + 1e-9) + 1e-9
+        row = self._row_at.get((x, y))
+        if row is None:
+            return sorted(self._tree.query_ball_point((x, y), wide, p=np.inf))
+        rows = self._rows.get(near)
+        if rows is None:
+            rows = self._rows[near] = self._tree.query_ball_point(
+                self._tree.data, wide, p=np.inf, return_sorted=True
+            )
+        found: list[int] = rows[row]
+        return found
 
 
 _BOARD_SCAN = 64
@@ -426,10 +446,12 @@ def _route_board(io: Any, got: Any, broadcast: bool) -> _RouteBoard:
         known = tuple(sorted((v for _, v in got.items), key=lambda p: p[0].id))
         ident: Any = known
     else:
-        known = tuple([v for _, v in group])
         ident = id(group)
 
     def build() -> tuple[_RouteBoard, Any]:
+        nonlocal known
+        if group is not None:
+            known = tuple([v for _, v in group])
         statics = None
         if broadcast:
             statics = io.static_near(tuple(p[1] for p in known), _reach(io.radius, io.step_length))
