@@ -3,6 +3,7 @@ they refuse: defaults, missing data, unknown ports, writes to an input port."""
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import py_trees
@@ -118,3 +119,55 @@ def test_a_fast_node_is_built_like_a_py_trees_one() -> None:
     for _ in range(2):  # refused every time, not only the first
         with pytest.raises(TypeError, match="abstract class Abstract"):
             Abstract(name="x")
+
+
+def _registrations(root: py_trees.behaviour.Behaviour, namespace: str) -> list[Any]:
+    """Every port node's Client state and storage, with the namespace and node ids
+    replaced, so two builds of one tree compare equal."""
+
+    def norm(key: str) -> str:
+        key = key.replace(namespace, "/NS")
+        return re.sub(r"[0-9a-f]{8}(?:[_-]?[0-9a-f]{4}){3}[_-]?[0-9a-f]{12}", "ID", key)
+
+    rows = []
+    meta = py_trees.blackboard.Blackboard.metadata
+    for node in root.iterate():
+        if not isinstance(node, ports.FastPortsMixin):
+            continue
+        client = node.blackboard_client
+        keys = {**node._in_keys, **node._out_keys}
+        rows.append(
+            (
+                node.name,
+                client.name == node.name,
+                [b is client for b in node.blackboards],
+                norm(client.namespace),
+                [(norm(k), norm(v)) for k, v in client.remappings.items()],
+                sorted(map(norm, client.read)),
+                sorted(map(norm, client.write)),
+                sorted(map(norm, client.required)),
+                [(p, norm(k)) for p, k in node._in_keys.items()],
+                [(p, norm(k)) for p, k in node._out_keys.items()],
+                {p: STORAGE.get(k, "-") for p, k in keys.items()},
+                {
+                    p: (
+                        client.unique_identifier in meta[k].read,
+                        client.unique_identifier in meta[k].write,
+                    )
+                    for p, k in keys.items()
+                },
+            )
+        )
+    return rows
+
+
+def test_setting_up_ports_registers_what_py_trees_does(root: Any) -> None:
+    from sass_bt.trees import build_tree, load_tree_file
+
+    for name in ("sass.yaml", "sass-recharge.yaml"):
+        doc = load_tree_file(root / "trees" / name)
+        fast = _registrations(build_tree(doc, namespace="/fast"), "/fast")
+        with ports.debug_blackboard():  # ports set up by py_trees' own setup_ports
+            stock = _registrations(build_tree(doc, namespace="/stock"), "/stock")
+        assert len(fast) > 10
+        assert fast == stock

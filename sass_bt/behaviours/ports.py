@@ -16,13 +16,14 @@ from collections.abc import Iterator
 from typing import Any
 
 import py_trees
-from py_trees.ports import NoDataAvailable, PortsMixin
+from py_trees.ports import CONST_PREFIX, NoDataAvailable, PortsMixin, decode_const_value
 from py_trees.ports import PortInformation as Port
-from py_trees.ports_utils import is_instance_of_type
+from py_trees.ports_utils import convert_str_to_type, is_instance_of_type
 
 _STORAGE = py_trees.blackboard.Blackboard.storage
 _STORAGE_GET = _STORAGE.get
 _MISSING: Any = object()
+_DEBUG_LOGS = py_trees.logging.Level.DEBUG
 
 # ------------------------------------------------------------------------ robot ports
 # What a robot's tree tells its world (and the trace): written through output ports like any
@@ -120,12 +121,15 @@ class FastPortsMixin(PortsMixin):
         self._check = _check_writes()
         self._port_keys = self._in_keys = self._out_keys = {}
         self._in_defaults = {}
-        super().setup_ports(
-            port_remappings=port_remappings, subtree_namespace=subtree_namespace, logger=logger
-        )
-        key = self._get_blackboard_key
-        self._in_keys = {port: key(port) for port in self.input_ports()}
-        self._out_keys = {port: key(port) for port in self.output_ports()}
+        if _debugging or logger is not None or py_trees.logging.level == _DEBUG_LOGS:
+            super().setup_ports(
+                port_remappings=port_remappings, subtree_namespace=subtree_namespace, logger=logger
+            )
+            key = self._get_blackboard_key
+            self._in_keys = {port: key(port) for port in self.input_ports()}
+            self._out_keys = {port: key(port) for port in self.output_ports()}
+        else:
+            self._register_ports(port_remappings or {}, subtree_namespace)
         self._port_keys = {**self._in_keys, **self._out_keys}
         self._in_defaults = {
             port: info.default_value
@@ -135,6 +139,76 @@ class FastPortsMixin(PortsMixin):
         if _debugging:  # this node's ports go through its Client (debug_blackboard)
             self.get_input = self._client_get_input  # type: ignore[method-assign]
             self._set_output = self._client_set_output  # type: ignore[method-assign]
+
+    def _register_ports(self, remaps: dict[str, str], namespace: str) -> None:
+        """``PortsMixin.setup_ports`` without its debug log lines (each formatted, then
+        dropped): the same Client, registrations, constants and seeded defaults, and the
+        storage key of every port noted on the way instead of looked up again after."""
+        inputs, outputs = self.input_ports(), self.output_ports()
+        for port in remaps:
+            if port not in inputs and port not in outputs:
+                raise KeyError(f"Port '{port}' is not present in the input or output ports")
+        client = self.attach_blackboard_client(name=self.name, namespace=namespace)
+        self._blackboard_client = client
+        self._ports_logger = self.logger
+        self._subtree_namespace = namespace
+        absolute = py_trees.blackboard.Blackboard.absolute_name
+        read, write = py_trees.common.Access.READ, py_trees.common.Access.WRITE
+        in_keys: dict[str, str] = {}
+        out_keys: dict[str, str] = {}
+        for port, key in remaps.items():
+            if port in inputs:
+                info = inputs[port]
+                if CONST_PREFIX in key:
+                    local_key = self._constant_storage_key(port)
+                    client.register_key(key=local_key, access=write)
+                    value = decode_const_value(key)
+                    try:
+                        converted, typed = convert_str_to_type(
+                            value, info.data_type, logger=self.logger
+                        )
+                    except ValueError as e:
+                        raise ValueError(
+                            f"Cannot convert Value '{value}' to type {info.data_type}"
+                        ) from e
+                    if not converted:
+                        raise ValueError(f"Cannot convert Value '{value}' to type {info.data_type}")
+                    key = local_key
+                    client.set(key, typed)
+                key = absolute(namespace, key)
+                client.register_key(
+                    key=port,
+                    access=read,
+                    required=info.required and not info.has_default,
+                    remap_to=key,
+                )
+                in_keys[port] = key
+            else:
+                key = absolute(namespace, key)
+                client.register_key(
+                    key=port, access=write, required=outputs[port].required, remap_to=key
+                )
+                out_keys[port] = key
+        for port, info in inputs.items():
+            if port not in remaps:
+                key = self._default_port_storage_key(port)
+                client.register_key(
+                    key=port,
+                    access=read,
+                    required=info.required and not info.has_default,
+                    remap_to=key,
+                )
+                in_keys[port] = key
+        for port, info in outputs.items():
+            if port not in remaps:
+                key = self._default_port_storage_key(port)
+                client.register_key(key=port, access=write, required=info.required, remap_to=key)
+                out_keys[port] = key
+        for port, info in outputs.items():
+            if info.has_default:
+                self._seed_output_default(port, info)
+        self._in_keys = {port: in_keys[port] for port in inputs}
+        self._out_keys = {port: out_keys[port] for port in outputs}
 
     def _client_get_input(self, port_name: str, default: Any = None) -> Any:
         """:meth:`get_input` through the Client: access-checked, in the activity stream."""
