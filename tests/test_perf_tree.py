@@ -171,3 +171,17 @@ def test_setting_up_ports_registers_what_py_trees_does(root: Any) -> None:
             stock = _registrations(build_tree(doc, namespace="/stock"), "/stock")
         assert len(fast) > 10
         assert fast == stock
+
+
+def test_a_leaf_sees_its_robot_only_after_setup() -> None:
+    from sass_bt.behaviours.reflexes import Idle
+
+    node = Idle(name="idle")
+    with pytest.raises(RuntimeError, match=r"idle: tree\.setup\(robot=\.\.\.\) was not called"):
+        _ = node.io
+    robot = object()
+    node.setup(robot=robot)
+    assert node.io is robot
+    node.setup()  # a later setup without a robot keeps the one it has
+    assert node.io is robot
+    assert Idle(name="other").__dict__.get("io") is None  # one robot per node, not per class
