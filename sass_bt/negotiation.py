@@ -14,7 +14,7 @@ import io
 import operator
 import pickle
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -245,10 +245,15 @@ def agreement(own: object, received: Sequence[object]) -> int:
         if len(received) >= _LARGE:
             if len(_BY_ID) + len(received) >= _MEMO_ROWS:
                 _BY_ID.clear()
+                _CLASS_OF.clear()
                 _CLASSES.clear()
             mine = _equality_class(own)
             if mine is not None:
-                classes = list(map(_equality_class, received))
+                # Items seen before are looked up by identity in C (map over dict.get); the
+                # first sight of an item numbers it in Python.
+                classes = list(map(_CLASS_OF.get, map(id, received)))
+                if None in classes:
+                    classes = list(map(_equality_class, received))
                 if None not in classes:
                     return len(received) - classes.count(mine)
         return len(received) - received.count(own)
@@ -280,7 +285,10 @@ def ranking_digest(ranked: Sequence[object], tasks: object = None) -> int:
     """
     if len(_ITEM_DIGESTS) >= _MEMO_ROWS:
         _ITEM_DIGESTS.clear()
-    parts = [_item_digest(item) for item in ranked]
+        _DIGEST_OF.clear()
+    # Items digested before are looked up by identity in C; new ones are digested here.
+    known = list(map(_DIGEST_OF.get, map(id, ranked)))
+    parts = [_item_digest(item) for item in ranked] if None in known else cast(list[bytes], known)
     parts.append(b"|")
     if tasks is not None:
         parts.append(_item_digest(tasks))
@@ -290,6 +298,8 @@ def ranking_digest(ranked: Sequence[object], tasks: object = None) -> int:
 
 _ITEM_DIGESTS: dict[int, tuple[object, bytes]] = {}
 """Item digests by identity; each entry keeps its item alive, so no identity is reused."""
+_DIGEST_OF: dict[int, bytes] = {}
+"""The digests of :data:`_ITEM_DIGESTS` alone, by identity."""
 
 
 def _item_digest(item: object) -> bytes:
@@ -298,6 +308,7 @@ def _item_digest(item: object) -> bytes:
         return hit[1]
     raw = plan_digest(item).to_bytes(8, "big", signed=True)
     _ITEM_DIGESTS[id(item)] = (item, raw)
+    _DIGEST_OF[id(item)] = raw
     return raw
 
 
@@ -361,6 +372,8 @@ def _rows(seq: Sequence[object]) -> object:
 
 
 _BY_ID: dict[int, tuple[object, int]] = {}
+_CLASS_OF: dict[int, int] = {}
+"""The numbers of :data:`_BY_ID` alone, by identity (its entries keep the items alive)."""
 _CLASSES: dict[object, int] = {}
 
 
@@ -378,6 +391,7 @@ def _equality_class(item: object) -> int | None:
     except TypeError:
         return None
     _BY_ID[id(item)] = (item, number)
+    _CLASS_OF[id(item)] = number
     return number
 
 
