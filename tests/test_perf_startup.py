@@ -8,6 +8,7 @@ components from a union-find, with scipy's labels.
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
 from collections.abc import Callable, Iterator
 from importlib import metadata
@@ -24,6 +25,7 @@ from sass_bt.comm import graph as comm_graph
 from sass_bt.errors import PlannerError
 from sass_bt.planning import registry
 
+ROOT = Path(__file__).resolve().parent.parent
 GREEDY = "planners.greedy:GreedyNearestFormation"
 LONG_AGO = 1_000_000_000_000_000_000  # 2001 in ns: a directory nobody touched since
 
@@ -47,7 +49,7 @@ def site(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     import planners.greedy  # noqa: F401  (imported before sys.path is narrowed)
 
     monkeypatch.setattr(sys, "path", [str(tmp_path)])
-    monkeypatch.setattr(registry, "_SCANS", {})
+    monkeypatch.setattr(registry, "_SCAN", [None, {}])
     os.utime(tmp_path, ns=(LONG_AGO, LONG_AGO))
     return tmp_path
 
@@ -71,7 +73,8 @@ def test_an_unchanged_path_is_scanned_once(site: Path, scans: list[str]) -> None
     for _ in range(3):
         assert type(registry.create("formation", "copy-a")).__name__ == "GreedyNearestFormation"
         assert list(registry.available("formation")) == ["copy-a"]
-    assert scans == ["sass_bt.planners.formation"]
+        assert list(registry.available("routing")) == []
+    assert scans == ["sass_bt.planners.formation", "sass_bt.planners.routing"]
 
 
 def test_a_planner_installed_later_is_found(site: Path, scans: list[str]) -> None:
@@ -184,3 +187,44 @@ def test_groups_of_small_and_large_graphs_are_the_same_arrays(
     assert sum(len(sets) for sets in small) > 200
     for got, want in zip(small, large, strict=True):
         assert [(s.tolist(), s.dtype) for s in got] == [(s.tolist(), s.dtype) for s in want]
+
+
+# --------------------------------------------------------------------------- imports
+
+
+def imported_after(code: str) -> set[str]:
+    """The top-level packages a fresh interpreter holds after running ``code``."""
+    probe = f"{code}\nimport sys\nprint(' '.join(sorted({{m.split('.')[0] for m in sys.modules}})))"
+    done = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    return set(done.stdout.split())
+
+
+def test_plot_and_report_command_lines_and_figures_import_no_simulator() -> None:
+    for command in ("plot", "report"):
+        code = (
+            "from sass_bt.cli import app\n"
+            f"args = app.build_parser(['experiment', '{command}', 'out']).parse_args("
+            f"['experiment', '{command}', 'out'])\n"
+            "assert args.func.__name__ == 'cmd_" + command + "'\n"
+            "from sass_bt.experiments import results, plot\n"
+        )
+        loaded = imported_after(code)
+        assert "matplotlib" in loaded  # the figures' own module did import
+        assert not loaded & {"scipy", "py_trees", "networkx", "dask"}, sorted(loaded)
+
+
+def test_each_command_still_finds_its_sub_commands(capsys: pytest.CaptureFixture[str]) -> None:
+    from sass_bt.cli import app
+
+    for argv in (["experiment", "check", "f.yaml"], ["tree", "validate", "t.yaml"]):
+        assert app.build_parser(argv).parse_args(argv).command == argv[0]
+    with pytest.raises(SystemExit):
+        app.build_parser(["--help"]).parse_args(["--help"])
+    listed = capsys.readouterr().out
+    for command in ("run", "experiment", "tree", "nodes", "planners", "compare", "replay"):
+        assert command in listed
+    with pytest.raises(SystemExit):
+        app.build_parser(["run", "--help"]).parse_args(["run", "--help"])
+    assert "priority law: Low_E" in capsys.readouterr().out.replace("\n", " ")

@@ -30,6 +30,18 @@ _SUBCOMMANDS = (
     "sass_bt.cli.replay",
     "sass_bt.cli.launch",
 )
+_COMMAND_MODULES = {
+    "tree": "sass_bt.cli.trees",
+    "nodes": "sass_bt.cli.trees",
+    "planners": "sass_bt.cli.planners",
+    "compare": "sass_bt.cli.planners",
+    "experiment": "sass_bt.cli.experiments",
+    "replay": "sass_bt.cli.replay",
+    "launch": "sass_bt.cli.launch",
+}
+"""The module that registers each sub-command: a command line names one, and only that
+module is imported (the others import the simulator, scipy or matplotlib). A command
+missing here is found by importing every module of ``_SUBCOMMANDS``."""
 
 
 def add_allow_import(parser: argparse.ArgumentParser) -> None:
@@ -215,9 +227,13 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         "scenario",
         help="scenario YAML file, or a shipped one by name (static, r10-t2, faults/lossy-20)",
     )
-    from ..negotiation import LAWS
+    if argv and argv[0] != "run":
+        laws = "see sass run --help"  # never shown: spares the other commands numpy and scipy
+    else:
+        from ..negotiation import LAWS
 
-    run.add_argument("--law", help=f"priority law: {', '.join(LAWS)}")
+        laws = ", ".join(LAWS)
+    run.add_argument("--law", help=f"priority law: {laws}")
     run.add_argument("--seed", help="override the scenario's seed (a non-negative integer)")
     run.add_argument(
         "--planner",
@@ -259,7 +275,8 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     run.set_defaults(func=cmd_run)
     if argv and argv[0] == "run":
         return p  # a run needs none of the other sub-commands (nor their imports)
-    for module in _SUBCOMMANDS:
+    only = _COMMAND_MODULES.get(argv[0]) if argv else None
+    for module in (only,) if only in _SUBCOMMANDS else _SUBCOMMANDS:
         try:
             mod = importlib.import_module(module)
         except ModuleNotFoundError as exc:

@@ -42,10 +42,12 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from ..experiments.backends import make_backend
+    from ..experiments.backends import make_backend, warm_local
     from ..experiments.runner import run_suite
     from ..experiments.spec import load_suite
 
+    if args.backend == "local":
+        warm_local()  # the workers' imports overlap the loading of the suite
     suite = load_suite(args.file)
     if args.trials is not None:
         suite = suite.first_trials(args.trials)

@@ -128,12 +128,23 @@ class LocalBackend:
         return left[:in_flight], left[in_flight:]
 
 
+def warm_local() -> None:
+    """Start the local backend's fork server now, so that its import of the simulator runs
+    beside the loading of a suite (seconds for the paper's) rather than after it."""
+    if _context().get_start_method() == "forkserver":
+        from multiprocessing import forkserver
+
+        forkserver.ensure_running()
+
+
 def _context() -> multiprocessing.context.BaseContext:
     """Fresh interpreters for the workers: forked from a server that imported the
     simulator once (fast, and safe with threads in this process), or spawned."""
     if "forkserver" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload(["sass_bt.sim.simulation", "sass_bt.experiments.trial"])
+        context.set_forkserver_preload(
+            ["sass_bt.sim.simulation", "sass_bt.experiments.trial", "sass_bt.experiments.metrics"]
+        )
         return context
     return multiprocessing.get_context("spawn")
 

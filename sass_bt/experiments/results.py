@@ -15,7 +15,7 @@ from typing import Any
 
 from ..errors import SassError
 from . import table
-from .runner import SPEC_FILE
+from .store import SPEC_FILE
 from .trial import ERROR
 
 

@@ -18,17 +18,16 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import SassError
-from ..scenario.schema import PROJECT_ROOT
 from . import table
-from .backends import Backend
-from .spec import Suite
-from .store import FILE, TrialStore, read_store
+from .store import FILE, SPEC_FILE, TrialStore, read_store
 from .trial import ERROR
 
-SPEC_FILE = "experiment.json"
+if TYPE_CHECKING:
+    from .backends import Backend
+    from .spec import Suite
 
 
 @dataclasses.dataclass(frozen=True)
@@ -53,6 +52,8 @@ class RunOutcome:
 
 def git_state() -> dict[str, Any]:
     """The commit of the code that ran, and whether the work tree had changes."""
+
+    from ..scenario.schema import PROJECT_ROOT
 
     def git(*args: str) -> str:
         done = subprocess.run(

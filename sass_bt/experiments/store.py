@@ -18,6 +18,8 @@ from typing import IO, Any
 from ..errors import SassError
 
 FILE = "trials.jsonl"
+SPEC_FILE = "experiment.json"
+"""Beside the store: the suite as checked and the log of the runs into it (:mod:`.runner`)."""
 
 
 def read_records(directory: str | Path) -> dict[str, dict[str, Any]]:

@@ -19,8 +19,6 @@ import traceback
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..scenario.schema import PROJECT_ROOT
-
 if TYPE_CHECKING:
     from ..scenario.schema import Scenario
 
@@ -64,7 +62,7 @@ def _plain(value: Any) -> Any:
 
 def scenario_key(scenario: Scenario) -> dict[str, Any]:
     """What a run depends on: the built scenario, its seed included, without its name."""
-    from ..scenario.schema import resolve_path
+    from ..scenario.schema import PROJECT_ROOT, resolve_path
 
     key = _plain(scenario)
     for cosmetic in ("name", "path"):
@@ -112,7 +110,7 @@ def error_record(trial: Trial, error: str, detail: str = "") -> dict[str, Any]:
 def run_trial(trial: Trial) -> dict[str, Any]:
     """Run one trial; return its record (metrics, or the error it raised)."""
     from ..planning import registry
-    from ..scenario.schema import build_scenario
+    from ..scenario.schema import PROJECT_ROOT, build_scenario
     from ..sim.simulation import Simulation
     from .metrics import METRICS, measure
 

@@ -161,7 +161,8 @@ _RACY_NS = 2_000_000_000
 """A directory changed this recently may change again within its clock's granularity
 without its modification time moving: its scan is not reused."""
 
-_SCANS: dict[str, tuple[tuple[Any, ...], tuple[_EntryPoint, ...]]] = {}
+_SCAN: list[Any] = [None, {}]
+"""The groups read in the current path state: ``[path state, {group: entry points}]``."""
 
 
 def _path_state() -> tuple[Any, ...]:
@@ -187,31 +188,29 @@ def _entry_points(group: str, *, fresh: bool = False) -> tuple[_EntryPoint, ...]
     installed since). Directories modified in the last two seconds are not trusted to show
     a further change."""
     state = _path_state()
-    cached = _SCANS.get(group)
-    if not fresh and cached is not None and cached[0] == state:
-        return cached[1]
-    if fresh:
-        importlib.invalidate_caches()
-        metadata.MetadataPathFinder().invalidate_caches()  # not done by the line above in 3.11
-    now = time.time_ns()
-    found = []
-    for ep in metadata.entry_points(group=group):
-        dist = ep.dist
-        found.append(
-            _EntryPoint(
-                name=ep.name,
-                value=ep.value,
-                distribution=dist.name if dist is not None else None,
-                version=dist.version if dist is not None else None,
-            )
-        )
-    scanned = tuple(found)
-    mtimes = [entry[2] for entry in state[0] if entry[2] is not None]
-    if all(mtime < now - _RACY_NS for mtime in mtimes):
-        _SCANS[group] = (state, scanned)
-    else:
-        _SCANS.pop(group, None)
-    return scanned
+    if fresh or _SCAN[0] != state:
+        if fresh:
+            importlib.invalidate_caches()
+            metadata.MetadataPathFinder().invalidate_caches()  # not done above in 3.11
+        _SCAN[:] = [None, {}]
+    scanned: dict[str, tuple[_EntryPoint, ...]] = _SCAN[1]
+    if group not in scanned:
+        now = time.time_ns()
+        dists: dict[int, tuple[str | None, str | None]] = {}  # METADATA parsed once per dist
+        found = []
+        for ep in metadata.entry_points(group=group):
+            dist = ep.dist
+            if id(dist) not in dists:
+                dists[id(dist)] = (None, None) if dist is None else (dist.name, dist.version)
+            found.append(_EntryPoint(ep.name, ep.value, *dists[id(dist)]))
+        scanned[group] = tuple(found)
+        mtimes = [entry[2] for entry in state[0] if entry[2] is not None]
+        if all(mtime < now - _RACY_NS for mtime in mtimes):
+            _SCAN[0] = state
+        else:
+            _SCAN[:] = [None, {}]  # used once, not kept
+            return tuple(found)
+    return scanned[group]
 
 
 def _scan(kind: str, *, fresh: bool = False) -> list[PlannerSpec]:
