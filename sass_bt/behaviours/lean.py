@@ -107,6 +107,9 @@ class _Table(dict):
         return self[cls]
 
 
+_BARE: set[type] = set()
+"""Leaf classes whose stop only sets the status (no ``terminate``, no ``stop`` of their own)."""
+
 _TICKS: dict[type, Callable[..., None]] = _Table()
 _STOPS: dict[type, Callable[..., None]] = _Table()
 
@@ -124,6 +127,8 @@ def _classify(cls: type) -> None:
     ticks, stops = _plain_leaf(cls)
     if cls.stop is not _PLAIN_STOP:  # type: ignore[attr-defined]
         ticks, stops = _own_stop_leaf, _stop_generic
+    elif cls.terminate is _NO_TERMINATE:  # type: ignore[attr-defined]
+        _BARE.add(cls)
     _TICKS[cls] = ticks if cls.tick is _PLAIN_TICK else _tick_generic  # type: ignore[attr-defined]
     _STOPS[cls] = stops
 
@@ -161,7 +166,10 @@ def _stop_composite(node: py_trees.composites.Composite, new: Status) -> None:
         node.current_child = None
         for child in node.children:
             if child.status is not INVALID:
-                _STOPS[type(child)](child, new)
+                if type(child) in _BARE:
+                    child.status = INVALID
+                else:
+                    _STOPS[type(child)](child, INVALID)
     node.terminate(new)
     node.status = new
 
@@ -179,7 +187,10 @@ class Sequence(_Lean, py_trees.composites.Sequence):
             self.current_child = children[0] if children else None
             for child in children:
                 if child.status is not INVALID:
-                    _STOPS[type(child)](child, INVALID)
+                    if type(child) in _BARE:
+                        child.status = INVALID
+                    else:
+                        _STOPS[type(child)](child, INVALID)
             self.initialise()
         elif self.memory and self.current_child is not None:
             index = children.index(self.current_child)
