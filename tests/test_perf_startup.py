@@ -228,3 +228,42 @@ def test_each_command_still_finds_its_sub_commands(capsys: pytest.CaptureFixture
     with pytest.raises(SystemExit):
         app.build_parser(["run", "--help"]).parse_args(["run", "--help"])
     assert "priority law: Low_E" in capsys.readouterr().out.replace("\n", " ")
+
+
+# --------------------------------------------------------------------------- figures
+
+
+def test_figures_drawn_by_two_processes_are_the_same_files(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from test_replay_figures import _fig, _results
+
+    from sass_bt.experiments import plot as xplot
+
+    draw = xplot._draw
+    pids = tmp_path / "pids"
+
+    def noting_the_process(*args: Any) -> list[Path]:
+        with pids.open("a", encoding="utf-8") as fh:
+            fh.write(f"{os.getpid()}\n")
+        return draw(*args)
+
+    monkeypatch.setattr(xplot, "_draw", noting_the_process)
+
+    figures = [
+        _fig("conflicts", ["conflicts.total"]),
+        _fig("waits", ["routing_waits"]),
+        _fig("energy", ["energy.total", "conflicts.total"]),
+    ]
+    _results(tmp_path, figures)
+    alone = xplot.plot_directory(tmp_path, workers=1)
+    first = {p.name: p.read_bytes() for p in alone}
+    for path in alone:
+        path.unlink()
+    pids.unlink()
+    shared = xplot.plot_directory(tmp_path, workers=2)
+    drawn_by = pids.read_text(encoding="utf-8").split()
+    assert len(drawn_by) == 3 and str(os.getpid()) not in drawn_by
+    assert shared == alone  # the same files, in the same order
+    assert {p.name: p.read_bytes() for p in shared} == first
+    assert len(first) == 6 and all(data for data in first.values())

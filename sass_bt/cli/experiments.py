@@ -97,7 +97,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 def cmd_plot(args: argparse.Namespace) -> int:
     from ..experiments.plot import plot_directory
 
-    written = plot_directory(args.dir, formats=tuple(args.format.split(",")))
+    written = plot_directory(args.dir, formats=tuple(args.format.split(",")), workers=args.workers)
     for path in written:
         print(f"wrote {path}")
     return 0
@@ -156,6 +156,12 @@ def register(subparsers: Any) -> None:
     plot = sub.add_parser("plot", help="draw the figures of a results directory")
     plot.add_argument("dir")
     plot.add_argument("--format", default="png,svg", help="comma-separated: png,svg,pdf")
+    plot.add_argument(
+        "--workers",
+        type=int,
+        default=DEFAULT_WORKERS,
+        help=f"processes drawing figures (default {DEFAULT_WORKERS})",
+    )
     plot.set_defaults(func=cmd_plot)
 
     report = sub.add_parser("report", help="write the Markdown report of a results directory")

@@ -25,24 +25,65 @@ FIGURES_DIR = "figures"
 
 
 def plot_directory(
-    directory: str | Path, *, formats: tuple[str, ...] = ("png", "svg")
+    directory: str | Path, *, formats: tuple[str, ...] = ("png", "svg"), workers: int = 1
 ) -> list[Path]:
-    """Draw every figure of every experiment in ``directory``; return the files written."""
+    """Draw every figure of every experiment in ``directory``; return the files written.
+
+    ``workers`` > 1 draws the figures in that many forked processes (where the platform
+    forks and this process runs no other thread): the same files, in a fraction of the time.
+    """
     res = Results(directory)
     out = res.directory / FIGURES_DIR
     out.mkdir(exist_ok=True)
-    written: list[Path] = []
-    for exp in res.suite["experiments"]:
-        if not res.rows_of(exp["name"]):
-            continue
-        for spec in exp["figures"]:
-            fig = figure(res, exp, spec)
-            for fmt in formats:
-                path = out / f"{exp['name']}-{spec['name']}.{fmt}"
-                # fixed SVG element ids: the same results give the same bytes
-                with matplotlib.rc_context({"svg.hashsalt": "sass-bt"}):
-                    fig.savefig(path, dpi=150, bbox_inches="tight", metadata=_metadata(fmt))
-                written.append(path)
+    jobs = [
+        (res, exp, spec, out, formats)
+        for exp in res.suite["experiments"]
+        if res.rows_of(exp["name"])
+        for spec in exp["figures"]
+    ]
+    if workers > 1 and len(jobs) > 1 and _can_fork():
+        import concurrent.futures as cf
+        import multiprocessing
+
+        _JOBS[:] = jobs  # a forked worker finds them here: nothing is pickled but an index
+        try:
+            with cf.ProcessPoolExecutor(
+                max_workers=min(workers, len(jobs)), mp_context=multiprocessing.get_context("fork")
+            ) as pool:
+                drawn = list(pool.map(_draw_job, range(len(jobs))))
+        finally:
+            _JOBS.clear()
+    else:
+        drawn = [_draw(*job) for job in jobs]
+    return [path for paths in drawn for path in paths]
+
+
+_JOBS: list[Any] = []
+
+
+def _can_fork() -> bool:
+    import multiprocessing
+    import threading
+
+    return "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
+
+
+def _draw_job(index: int) -> list[Path]:
+    return _draw(*_JOBS[index])
+
+
+def _draw(
+    res: Results, exp: dict[str, Any], spec: dict[str, Any], out: Path, formats: tuple[str, ...]
+) -> list[Path]:
+    """Write one figure in every format; return its files."""
+    fig = figure(res, exp, spec)
+    written = []
+    for fmt in formats:
+        path = out / f"{exp['name']}-{spec['name']}.{fmt}"
+        # fixed SVG element ids: the same results give the same bytes
+        with matplotlib.rc_context({"svg.hashsalt": "sass-bt"}):
+            fig.savefig(path, dpi=150, bbox_inches="tight", metadata=_metadata(fmt))
+        written.append(path)
     return written
 
 
