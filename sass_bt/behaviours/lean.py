@@ -200,23 +200,26 @@ class Sequence(_Lean, py_trees.composites.Sequence):
             self.current_child = None
             _stop_composite(self, SUCCESS)
             return
-        last = len(children) - 1
-        for child in children[index:]:
+        n = len(children)
+        while True:  # by index: no slice of the children copied a tick
+            child = children[index]
             _TICKS[type(child)](child)
             status = child.status
             if status is not SUCCESS:
                 if not self.memory:
-                    for later in children[index + 1 :]:
-                        if later.status is not INVALID:
-                            _STOPS[type(later)](later, INVALID)
+                    for later in range(index + 1, n):
+                        other = children[later]
+                        if other.status is not INVALID:
+                            _STOPS[type(other)](other, INVALID)
                 if status is not RUNNING:
                     _stop_composite(self, status)
                 else:
                     self.status = status
                 return
-            if index < last:
-                index += 1
-                self.current_child = children[index]
+            index += 1
+            if index == n:
+                break
+            self.current_child = children[index]
         _stop_composite(self, SUCCESS)
 
 
@@ -238,13 +241,15 @@ class Selector(_Lean, py_trees.composites.Selector):
         if self.memory:
             assert self.current_child is not None
             index = children.index(self.current_child)
-            for child in children[:index]:
+            for earlier in range(index):
+                child = children[earlier]
                 if child.status is not INVALID:
                     _STOPS[type(child)](child, INVALID)
         else:
             index = 0
         previous = self.current_child
-        for child in children[index:]:
+        for next_index in range(index, len(children)):
+            child = children[next_index]
             _TICKS[type(child)](child)
             status = child.status
             if status is RUNNING or status is SUCCESS:
