@@ -267,3 +267,8 @@ def test_figures_drawn_by_two_processes_are_the_same_files(
     assert shared == alone  # the same files, in the same order
     assert {p.name: p.read_bytes() for p in shared} == first
     assert len(first) == 6 and all(data for data in first.values())
+
+
+def test_the_report_needs_no_plotting_library() -> None:
+    loaded = imported_after("from sass_bt.experiments import report")
+    assert "matplotlib" not in loaded, sorted(loaded)

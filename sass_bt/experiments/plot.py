@@ -19,9 +19,7 @@ from matplotlib.figure import Figure
 from matplotlib.transforms import Bbox
 
 from .metrics import METRICS
-from .results import Results
-
-FIGURES_DIR = "figures"
+from .results import FIGURES_DIR, Results
 
 
 def plot_directory(

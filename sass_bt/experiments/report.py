@@ -17,8 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from .metrics import METRICS
-from .plot import FIGURES_DIR
-from .results import Results, Stat, stat
+from .results import FIGURES_DIR, Results, Stat, stat
 
 ALPHA = 0.05
 REPORT = "report.md"

@@ -18,6 +18,10 @@ from . import table
 from .store import SPEC_FILE
 from .trial import ERROR
 
+FIGURES_DIR = "figures"
+"""Where ``sass experiment plot`` writes a results directory's figures (and the report
+links them): named here, so the report does not import matplotlib to know it."""
+
 
 @dataclasses.dataclass(frozen=True)
 class Stat:
