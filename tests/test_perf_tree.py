@@ -121,13 +121,18 @@ def test_a_fast_node_is_built_like_a_py_trees_one() -> None:
             Abstract(name="x")
 
 
+def _norm(key: str, namespace: str) -> str:
+    """``key`` with the tree's namespace and node ids (uuids) replaced."""
+    key = key.replace(namespace, "/NS")
+    return re.sub(r"[0-9a-f]{8}(?:[_-]?[0-9a-f]{4}){3}[_-]?[0-9a-f]{12}", "ID", key)
+
+
 def _registrations(root: py_trees.behaviour.Behaviour, namespace: str) -> list[Any]:
     """Every port node's Client state and storage, with the namespace and node ids
     replaced, so two builds of one tree compare equal."""
 
     def norm(key: str) -> str:
-        key = key.replace(namespace, "/NS")
-        return re.sub(r"[0-9a-f]{8}(?:[_-]?[0-9a-f]{4}){3}[_-]?[0-9a-f]{12}", "ID", key)
+        return _norm(key, namespace)
 
     rows = []
     meta = py_trees.blackboard.Blackboard.metadata
@@ -146,6 +151,7 @@ def _registrations(root: py_trees.behaviour.Behaviour, namespace: str) -> list[A
                 sorted(map(norm, client.read)),
                 sorted(map(norm, client.write)),
                 sorted(map(norm, client.required)),
+                sorted(map(norm, client.namespaces)),
                 [(p, norm(k)) for p, k in node._in_keys.items()],
                 [(p, norm(k)) for p, k in node._out_keys.items()],
                 {p: STORAGE.get(k, "-") for p, k in keys.items()},
@@ -185,3 +191,48 @@ def test_a_leaf_sees_its_robot_only_after_setup() -> None:
     node.setup()  # a later setup without a robot keeps the one it has
     assert node.io is robot
     assert Idle(name="other").__dict__.get("io") is None  # one robot per node, not per class
+
+
+def test_a_fleet_is_built_as_one_tree_at_a_time_with_the_collector_paused(root: Any) -> None:
+    import gc
+
+    from sass_bt.trees import build_tree, build_trees, load_tree_file, tree_path
+
+    doc = load_tree_file(root / "trees" / "sass.yaml")
+    seen: list[bool] = []
+    probe = ports.FastPortsMixin.setup_ports
+
+    def watch(self: Any, *args: Any, **kwargs: Any) -> None:
+        seen.append(gc.isenabled())
+        probe(self, *args, **kwargs)
+
+    def shape(node: Any, ns: str) -> list[Any]:
+        return [
+            (
+                tree_path(n),
+                type(n),
+                n.status,
+                {p: _norm(k, ns) for p, k in n._port_keys.items()},
+            )
+            if isinstance(n, ports.FastPortsMixin)
+            else (tree_path(n), type(n), n.status, None)
+            for n in node.iterate()
+        ]
+
+    mp = pytest.MonkeyPatch()
+    mp.setattr(ports.FastPortsMixin, "setup_ports", watch)
+    try:
+        fleet = build_trees(doc, ["/f/robot_1", "/f/robot_2"])
+    finally:
+        mp.undo()
+    assert seen and not any(seen)  # paused while building
+    assert gc.isenabled()  # and running again after
+    one = build_tree(doc, namespace="/g/robot_1")
+    assert shape(fleet[0], "/f/robot_1") == shape(one, "/g/robot_1")
+    assert shape(fleet[1], "/f/robot_2") == shape(one, "/g/robot_1")
+    gc.disable()
+    try:
+        build_trees(doc, ["/h/robot_1"])
+        assert not gc.isenabled()  # a caller's own pause is left alone
+    finally:
+        gc.enable()

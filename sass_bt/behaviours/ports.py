@@ -83,6 +83,51 @@ def debug_blackboard(*, stream_size: int = 10_000) -> Iterator[py_trees.blackboa
         py_trees.blackboard.Blackboard.activity_stream = before[1]
 
 
+def _registrar(client: py_trees.blackboard.Client) -> Any:
+    """``client.register_key`` for READ and WRITE, leaving the same state: the Client's
+    remappings, read, write, required and namespaces, and ``Blackboard.metadata``. The
+    Client's own goes through its ``__getattribute__`` some ten times a key; this reads
+    each of its collections once. A key with an exclusive writer goes to the Client's own
+    (which refuses a write)."""
+    blackboard = py_trees.blackboard.Blackboard
+    absolute, meta = blackboard.absolute_name, blackboard.metadata
+    field = object.__getattribute__
+    namespace = field(client, "namespace")
+    remappings, namespaces = field(client, "remappings"), field(client, "namespaces")
+    reads, writes, required_keys = (
+        field(client, "read"),
+        field(client, "write"),
+        field(client, "required"),
+    )
+    me = field(client, "unique_identifier")
+    read = py_trees.common.Access.READ
+
+    def register(key: str, access: Any, required: bool, remap_to: str | None) -> None:
+        key = absolute(namespace, key)
+        target = key if remap_to is None else remap_to
+        data = meta.get(target)
+        if data is not None and data.exclusive:
+            client.register_key(key=key, access=access, required=required, remap_to=remap_to)
+            return
+        remappings[key] = target
+        if data is None:
+            data = meta[target] = py_trees.blackboard.KeyMetaData()
+        if access is read:
+            reads.add(key)
+            data.read.add(me)
+        else:
+            writes.add(key)
+            data.write.add(me)
+        if required:
+            required_keys.add(key)
+        space = key.rsplit("/", 1)[0]
+        while space:
+            namespaces.add(space)
+            space = space.rsplit("/", 1)[0]
+
+    return register
+
+
 _CONCRETE: set[type] = set()
 """Node classes py_trees has already found concrete (their ports declared)."""
 
@@ -154,6 +199,7 @@ class FastPortsMixin(PortsMixin):
         self._subtree_namespace = namespace
         absolute = py_trees.blackboard.Blackboard.absolute_name
         read, write = py_trees.common.Access.READ, py_trees.common.Access.WRITE
+        register = _registrar(client)
         in_keys: dict[str, str] = {}
         out_keys: dict[str, str] = {}
         for port, key in remaps.items():
@@ -161,7 +207,7 @@ class FastPortsMixin(PortsMixin):
                 info = inputs[port]
                 if CONST_PREFIX in key:
                     local_key = self._constant_storage_key(port)
-                    client.register_key(key=local_key, access=write)
+                    register(local_key, write, False, None)
                     value = decode_const_value(key)
                     try:
                         converted, typed = convert_str_to_type(
@@ -176,33 +222,21 @@ class FastPortsMixin(PortsMixin):
                     key = local_key
                     client.set(key, typed)
                 key = absolute(namespace, key)
-                client.register_key(
-                    key=port,
-                    access=read,
-                    required=info.required and not info.has_default,
-                    remap_to=key,
-                )
+                register(port, read, info.required and not info.has_default, key)
                 in_keys[port] = key
             else:
                 key = absolute(namespace, key)
-                client.register_key(
-                    key=port, access=write, required=outputs[port].required, remap_to=key
-                )
+                register(port, write, outputs[port].required, key)
                 out_keys[port] = key
         for port, info in inputs.items():
             if port not in remaps:
                 key = self._default_port_storage_key(port)
-                client.register_key(
-                    key=port,
-                    access=read,
-                    required=info.required and not info.has_default,
-                    remap_to=key,
-                )
+                register(port, read, info.required and not info.has_default, key)
                 in_keys[port] = key
         for port, info in outputs.items():
             if port not in remaps:
                 key = self._default_port_storage_key(port)
-                client.register_key(key=port, access=write, required=info.required, remap_to=key)
+                register(port, write, info.required, key)
                 out_keys[port] = key
         for port, info in outputs.items():
             if info.has_default:

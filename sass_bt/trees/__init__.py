@@ -5,7 +5,7 @@ builds py_trees trees, ``xml`` speaks BehaviorTree.CPP, ``render`` draws, ``cata
 lists the node types, ``recorder`` records node statuses of a run, ``cli`` is ``sass tree``.
 """
 
-from .build import build_tree, expand, tree_path
+from .build import build_tree, build_trees, expand, tree_path
 from .loader import check_tree_file, load_tree_file
 from .model import NodeSpec, TreeDocument, node_types
 
@@ -13,6 +13,7 @@ __all__ = [
     "NodeSpec",
     "TreeDocument",
     "build_tree",
+    "build_trees",
     "check_tree_file",
     "expand",
     "load_tree_file",

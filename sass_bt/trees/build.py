@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import gc
 import inspect
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 import py_trees
@@ -112,6 +113,25 @@ def build_tree(
 
     types = {name: LEAN.get(cls, cls) for name, cls in node_types().items()}
     return _build(expand(doc, namespace=namespace, tree=tree), types, namespace)
+
+
+def build_trees(
+    doc: TreeDocument, namespaces: Sequence[str], *, tree: str | None = None
+) -> list[py_trees.behaviour.Behaviour]:
+    """:func:`build_tree` once per namespace (a fleet: one robot each), with Python's cyclic
+    garbage collector paused meanwhile.
+
+    Building only allocates (nodes, Clients, key metadata, none of it garbage), yet every
+    collection the allocations trigger walks the heap built so far: at a thousand robots
+    the collector took more than half of the build. It runs again, as before, after.
+    """
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return [build_tree(doc, namespace=ns, tree=tree) for ns in namespaces]
+    finally:
+        if paused:
+            gc.enable()
 
 
 @functools.cache
