@@ -530,16 +530,19 @@ class NegotiateRoute(SassBehaviour):
         io = self.io
         cset = self.get_input("conflict_set")
         level = self.get_input("level")
-        members = [p[0] for p in cset]
-        mine = next(m for m in members if m.id == io.id)
-        unsorted = [mine, *[m for m in members if m.id != io.id]]
-        queue = _ids(sort_queue(unsorted, io.priority_keys(), level))
-        self._set_output("queue", queue)
         if len(cset) <= 1:
+            self._set_output("queue", (io.id,))
             self._set_output("received", ())
             self._set_output("complete", True)
             return S.SUCCESS
-        topic = f"route-queue/{min(m.id for m in members)}/{level}"
+        # Members of one set hold the same set object (the route board's): one sort for all.
+        order = io.shared(
+            ("set-order", id(cset), level, io.epoch()),
+            lambda: (_SetOrder(cset, io.priority_keys(), level), cset),
+        )[0]
+        queue = order.queue(io.id)
+        self._set_output("queue", queue)
+        topic = f"route-queue/{order.first}/{level}"
         reach = None if _broadcast(io) else _reach(io.radius, io.step_length)
         if not self._posted:
             io.post(topic, (queue, ""), reach=reach)
@@ -552,6 +555,52 @@ class NegotiateRoute(SassBehaviour):
         self._set_output("received", tuple(v for _, v in got.items[1:]))
         self._set_output("complete", len(got.items) >= len(cset))
         return S.SUCCESS
+
+
+class _SetOrder:
+    """A conflict set sorted by the needs order, for every member at once.
+
+    Each member sorts the set listing itself first, then the others in set order (Alg. 2),
+    and a stable sort keeps ties in that order: a member's queue is the set's stable order
+    with the member moved to the front of its tie. Keys are computed once per set.
+    """
+
+    def __init__(self, cset: tuple, keys: Any, level: int) -> None:
+        members = [p[0] for p in cset]
+        self.ids = [m.id for m in members]
+        self.first = min(self.ids)
+        used = tuple(keys[: level + 1])
+        if len(members) >= _SORT_MEMO:
+            ranked = sort_queue(members, keys, level)  # the memoised sort of big sets
+            at = {id(m): i for i, m in enumerate(members)}
+            base = [at[id(m)] for m in ranked]
+            key_of = [tuple(k(m) for k in used) for m in members]
+        else:
+            key_of = [tuple(k(m) for k in used) for m in members]
+            base = sorted(range(len(members)), key=key_of.__getitem__)
+        self.base = [self.ids[i] for i in base]
+        # The first place of each member's tie in the stable order.
+        self.tie_start: dict[int, int] = {}
+        start = 0
+        for place, i in enumerate(base):
+            if place and key_of[i] != key_of[base[place - 1]]:
+                start = place
+            self.tie_start[self.ids[i]] = start
+        self._queues: dict[int, tuple[int, ...]] = {}
+
+    def queue(self, me: int) -> tuple[int, ...]:
+        got = self._queues.get(me)
+        if got is None:
+            base = self.base
+            at = base.index(me)
+            start = self.tie_start[me]
+            got = (*base[:start], me, *base[start:at], *base[at + 1 :])
+            self._queues[me] = got
+        return got
+
+
+_SORT_MEMO = 64
+"""From this size on, sets are sorted by :func:`sort_queue`'s memoised path."""
 
 
 def _straight_is_free(mine: tuple, others: tuple, obstacles: tuple) -> bool:
@@ -567,6 +616,21 @@ def _straight_is_free(mine: tuple, others: tuple, obstacles: tuple) -> bool:
         positions=tuple(p[1] for p in others),
         steps=tuple(p[2] for p in others),
         radii=tuple(p[0].radius for p in others),
+    )
+
+
+def _route_agents(cset: tuple, queue: tuple[int, ...], own_step: float) -> tuple[RouteAgent, ...]:
+    """The planner's agents of a conflict set, in queue order."""
+    by_id = {p[0].id: p for p in cset}
+    return tuple(
+        RouteAgent(
+            id=i,
+            position=by_id[i][1],
+            goal=by_id[i][3],
+            radius=by_id[i][0].radius,
+            step=float(np.hypot(*by_id[i][2])) or own_step,
+        )
+        for i in queue
     )
 
 
@@ -592,18 +656,12 @@ class ExecuteRoute(SassBehaviour):
         if len(cset) <= 1 and not cset[0][4] and _straight_is_free(cset[0], others, obstacles):
             io.command(cset[0][2])
             return S.SUCCESS
-        by_id = {p[0].id: p for p in cset}
         queue = self.get_input("queue") if len(cset) > 1 else (io.id,)
-        agents = tuple(
-            RouteAgent(
-                id=i,
-                position=by_id[i][1],
-                goal=by_id[i][3],
-                radius=by_id[i][0].radius,
-                step=float(np.hypot(*by_id[i][2])) or io.step_length,
-            )
-            for i in queue
-        )
+        # Members that agreed on the queue of one set object build its agents once.
+        agents = io.shared(
+            ("route-agents", id(cset), queue, io.step_length),
+            lambda: (_route_agents(cset, queue, io.step_length), cset),
+        )[0]
         moving = tuple((p[1][0], p[1][1], p[2][0], p[2][1], p[0].radius) for p in others)
         request = RoutingRequest(agents=agents, obstacles=obstacles, moving=moving)
         plan = io.plan("routing", request, self.get_input("planner"))

@@ -143,6 +143,9 @@ class Simulation:
         self._kdtree: cKDTree | None = None
         self._near_tick = -1
         self._near: dict[float, list[list[int]]] = {}
+        self._static_memo: dict[tuple[Any, float, int], tuple[tuple[float, float, float], ...]] = {}
+        """Answers of :meth:`static_near` while positions, routing marks and deaths hold."""
+        self._memo_state: tuple[bytes, bytes] = (b"", b"")
         self._at_position: dict[tuple[float, ...], int] = {}
         self._discs: list[tuple[float, float, float]] = []
         self.plan_of: dict[int, int] = {}
@@ -237,6 +240,16 @@ class Simulation:
         reads its row, any other point is queried alone.
         """
         rows = self._near_rows(reach)
+        if exclude >= 0 and self.routing[exclude] and self.world.alive[exclude]:
+            exclude = -1  # a routing robot is no static disc: excluding it changes nothing
+        state = (self.routing.tobytes(), self.world.alive.tobytes())
+        if state != self._memo_state:  # a mark or a death since: the answers may differ
+            self._memo_state = state
+            self._static_memo.clear()
+        memo_key = (points, reach, exclude)
+        hit = self._static_memo.get(memo_key)
+        if hit is not None:
+            return hit
         at = self._at_position
         found: set[int] = set()
         for point in points:
@@ -245,9 +258,11 @@ class Simulation:
                 rows[k] if k is not None else self._kdtree_now().query_ball_point(point, reach)
             )
         routing, alive, discs = self.routing, self.world.alive, self._discs
-        return tuple(
+        near = tuple(
             discs[j] for j in sorted(found) if j != exclude and (not routing[j] or not alive[j])
         )
+        self._static_memo[memo_key] = near
+        return near
 
     def _kdtree_now(self) -> cKDTree:
         self._refresh_near()
@@ -260,6 +275,7 @@ class Simulation:
         if self._near_tick != w.tick:
             self._near_tick = w.tick
             self._near.clear()
+            self._static_memo.clear()
             self._kdtree = cKDTree(w.position)
             xy = w.position.tolist()
             self._at_position = {(x, y): k for k, (x, y) in enumerate(xy)}
