@@ -503,6 +503,8 @@ def _conflict_sets(known: tuple) -> tuple[tuple[int, ...], ...]:
     """The routing conflict sets of the known proposals (``negotiation.routing_conflict_sets``)."""
     if not known:
         return ()
+    if len(known) == 1:  # alone: a set of its own if it deviates, else none
+        return ((known[0][0].id,),) if known[0][4] else ()
     ids = [p[0].id for p in known]
     deviating = np.array([bool(p[4]) for p in known])
     sets = routing_conflict_sets(*_arrays(known), deviating)
