@@ -6,6 +6,7 @@ deliberation rounds and ticks the robot again, and the step reads what reached i
 
 from __future__ import annotations
 
+import operator
 from typing import Any
 
 from py_trees.ports import PortInformation as Port
@@ -14,6 +15,9 @@ from ..negotiation import agreement
 from . import ports
 from .base import S, SassBehaviour
 from .protocol import Delivery
+
+_DATUM = operator.itemgetter(1)
+"""The datum of a delivered ``(robot_id, datum)`` pair."""
 
 
 def _topic(base: str, epoch: int, group: int, level: int | None = None) -> str:
@@ -74,7 +78,7 @@ class CommunicateState(_Exchange):
         got = self._exchange(topic, self.get_input("self"))
         if got is None:
             return S.RUNNING
-        self._set_output("data", tuple(d for _, d in got.items))
+        self._set_output("data", tuple(map(_DATUM, got.items)))
         self._set_output("complete", got.complete)
         return S.SUCCESS
 
@@ -108,7 +112,7 @@ class Negotiate(_Exchange):
         got = self._exchange(topic, (self.get_input("queue"), self.get_input("plan")))
         if got is None:
             return S.RUNNING
-        self._set_output("received", tuple(v for _, v in got.items[1:]))
+        self._set_output("received", tuple(map(_DATUM, got.items[1:])))
         self._set_output("complete", got.complete)
         return S.SUCCESS
 

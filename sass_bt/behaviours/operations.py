@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import operator
 from typing import Any
 
 import numpy as np
@@ -31,6 +32,9 @@ from ..planning.api import (
 from . import ports
 from .base import S, SassBehaviour
 from .protocol import RobotProtocol
+
+_DATUM = operator.itemgetter(1)
+"""The datum of a delivered ``(robot_id, datum)`` pair."""
 
 
 def _ids(robots: tuple[RobotInfo, ...]) -> tuple[int, ...]:
@@ -554,7 +558,7 @@ class NegotiateRoute(SassBehaviour):
         if got is None:
             io.post(topic, (queue, ""), reach=reach)
             return S.RUNNING
-        self._set_output("received", tuple(v for _, v in got.items[1:]))
+        self._set_output("received", tuple(map(_DATUM, got.items[1:])))
         self._set_output("complete", len(got.items) >= len(cset))
         return S.SUCCESS
 
