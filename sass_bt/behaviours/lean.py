@@ -117,6 +117,8 @@ _STOPS: dict[type, Callable[..., None]] = _Table()
 def _classify(cls: type) -> None:
     run = getattr(cls, "_run", None)
     if run is not None:  # a lean node: its helpers directly where its methods only relay
+        if run is _LeanDecorator._run:  # and its update inline where the class keeps ours
+            run = _INLINE_UPDATE.get(cls.update, run)  # type: ignore[attr-defined]
         _TICKS[cls] = _DIRECT.get(run, run)
         halt = cls.stop  # type: ignore[attr-defined]
         _STOPS[cls] = _DIRECT.get(halt, halt)
@@ -394,6 +396,48 @@ class RestartOnChange(_LeanDecorator, _RestartOnChange, register=False):
             self._seen = epoch
         _run_decorator(self)
 
+
+def _run_success_is_running(node: py_trees.decorators.Decorator) -> None:
+    """:func:`_run_decorator` with :meth:`SuccessIsRunning.update` inline."""
+    if node.status is not RUNNING:
+        node.initialise()
+    child = node.decorated
+    _TICKS[type(child)](child)
+    status = child.status
+    if status is SUCCESS or status is RUNNING:
+        node.status = RUNNING
+        return
+    _STOPS[type(node)](node, status)
+    node.status = status
+
+
+def _run_retry(node: py_trees.decorators.Retry) -> None:
+    """:func:`_run_decorator` with :meth:`Retry.update` inline."""
+    if node.status is not RUNNING:
+        node.initialise()
+    child = node.decorated
+    _TICKS[type(child)](child)
+    status = child.status
+    if status is RUNNING:
+        node.status = RUNNING
+        return
+    if status is FAILURE:
+        node.failures += 1
+        if node.failures < node.num_failures:
+            node.status = RUNNING
+            return
+        new = FAILURE
+    else:
+        new = SUCCESS
+    _STOPS[type(node)](node, new)
+    node.status = new
+
+
+_INLINE_UPDATE: dict[Callable[..., Status], Callable[..., None]] = {
+    SuccessIsRunning.update: _run_success_is_running,
+    Retry.update: _run_retry,
+}
+"""A lean decorator's ``update`` → the tick that runs it inline (one call less a visit)."""
 
 _DIRECT: dict[Callable[..., None], Callable[..., None]] = {
     Sequence.stop: _stop_composite,
