@@ -160,7 +160,7 @@ class PriorityRouting:
                 steps.append((0.0, 0.0))
                 continue
             target = self._target(pos[k], goal[k], rad[k], static_xy, static_r)
-            candidates = self._candidates(pos[k], target, goal[k], reach[k])
+            candidates = self._known_candidates(pos[k], target, goal[k], float(reach[k]))
             discs.yielding[offset + k] = False
             chosen, claim = self._choose(
                 offset + k, pos[k], rad[k], reach[k], target, candidates, discs, claims
@@ -206,6 +206,24 @@ class PriorityRouting:
             theta = np.radians(np.asarray(self.detour_angles))
             turns = self.__dict__["_turn_cache"] = (np.cos(theta), np.sin(theta))
         return turns
+
+    def _known_candidates(
+        self, position: np.ndarray, target: np.ndarray, goal: np.ndarray, step: float
+    ) -> np.ndarray:
+        """:meth:`_candidates`, remembered: every member of a conflict set plans the whole
+        set, so the same agent's candidates are asked for once per member and tick."""
+        memo: dict[tuple[bytes, float], np.ndarray] = self.__dict__.setdefault("_memo", {})
+        # By the bytes, so that -0.0 and 0.0 are told apart as the arithmetic tells them.
+        raw = np.concatenate((position, target, goal)).tobytes()
+        key = (raw, step)
+        hit = memo.get(key)
+        if hit is None:
+            if len(memo) >= _CANDIDATES_KEPT:
+                memo.clear()
+            hit = self._candidates(position, target, goal, step)
+            hit.flags.writeable = False
+            memo[key] = hit
+        return hit
 
     def _candidates(
         self, position: np.ndarray, target: np.ndarray, goal: np.ndarray, step: float
@@ -306,6 +324,10 @@ class PriorityRouting:
 
 
 # --------------------------------------------------------------------------- helpers
+
+
+_CANDIDATES_KEPT = 1 << 14
+"""Candidate lists a planner remembers (a pure function of the agent and its target)."""
 
 
 class _Discs:
