@@ -14,7 +14,10 @@ tick their subtree with plain calls instead:
 - :func:`stop` stops any node the same way.
 
 How to tick and stop the nodes of a class is looked up once per class (``_TICKS``,
-``_STOPS``); composites look their children's up there directly, one call a visit.
+``_STOPS``); composites look their children's up there directly, one call a visit, and
+set a finished leaf with nothing to terminate INVALID themselves. Lean ``Retry`` and
+``SuccessIsRunning`` tick with their ``update`` inline (a subclass overriding ``update``
+gets the general decorator tick).
 
 Statuses, the order of ``initialise``/``update``/``terminate`` calls and ``current_child``
 are those of the stock classes (a property test ticks both side by side); what is dropped is
