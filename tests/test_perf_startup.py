@@ -272,3 +272,17 @@ def test_figures_drawn_by_two_processes_are_the_same_files(
 def test_the_report_needs_no_plotting_library() -> None:
     loaded = imported_after("from sass_bt.experiments import report")
     assert "matplotlib" not in loaded, sorted(loaded)
+
+
+def test_a_plain_run_imports_neither_matplotlib_nor_the_python_api(tmp_path: Path) -> None:
+    code = (
+        "from sass_bt.cli import app\n"
+        "assert app.main(['run', 'scenarios/r5-t1.yaml', '--quiet']) == 0\n"
+    )
+    probe = f"{code}import sys\nprint(' '.join(sorted(sys.modules)))"
+    done = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    loaded = set(done.stdout.split())  # the summary, then every module's name
+    assert "sass_bt.sim.simulation" in loaded  # it did run
+    assert not loaded & {"matplotlib", "sass_bt.api", "networkx", "dask", "scipy.stats"}

@@ -96,7 +96,6 @@ def planner_params(values: Sequence[str] | None) -> dict[str, dict[str, Any]]:
 
 def load_run_scenario(args: argparse.Namespace) -> Any:
     """The scenario of ``sass run``/``compare`` with the command line's overrides."""
-    from ..api import with_planner_params
     from ..scenario.schema import load_scenario
 
     path = bundled.scenario_path(args.scenario)
@@ -105,7 +104,11 @@ def load_run_scenario(args: argparse.Namespace) -> Any:
     for note in dropped_params_notes(path, scenario, swaps):
         print(f"sass: note: {note}", file=sys.stderr)
     params = planner_params(getattr(args, "param", None))
-    return with_planner_params(scenario, params, source="--param") if params else scenario
+    if not params:
+        return scenario
+    from ..api import with_planner_params  # the Python API only when --param asks for it
+
+    return with_planner_params(scenario, params, source="--param")
 
 
 RUN_OUTPUTS = (
