@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import bisect
 import dataclasses
+import math
 from collections import defaultdict
 from collections.abc import Iterable
 from typing import Any
@@ -20,6 +21,9 @@ from ..behaviours.protocol import Delivery
 from ..sim.world import World
 from .dcm import dcm
 from .graph import _fits_in_range, components, unit_disk_graph
+
+_SMALL_GROUP = 48
+"""Up to this many participants a loss-free exchange is settled on Python lists."""
 
 
 @dataclasses.dataclass
@@ -63,7 +67,7 @@ class Medium:
     ) -> None:
         """One topic's exchange: DCM among its participants, then every inbox filled."""
         w = self.world
-        if self._clique(topic, posts, delivered):
+        if self._clique(topic, posts, delivered) or self._small(topic, posts, delivered):
             return
         taking_part = self.participants(posts, next(iter(posts.values()))[1])
         if taking_part is None:
@@ -134,6 +138,84 @@ class Medium:
         for row, k in enumerate(keys):
             items = (known[row], *known[:row], *known[row + 1 :]) if row else known
             inbox[(k, topic)] = Delivery(items, True, n, known)
+        delivered.update(keys)
+        return True
+
+    def _small(
+        self, topic: str, posts: dict[int, tuple[Any, float | None]], delivered: set[int]
+    ) -> bool:
+        """DCM without loss over a small multi-hop group, in closed form on Python lists.
+
+        Without loss a robot hears something new every round until it holds its whole
+        component, so it is active for exactly its hop eccentricity (capped at
+        ``max_rounds``, when it holds the ball of that radius and is incomplete); it hears
+        each neighbour once per active round. The same outcome as :func:`~.dcm.dcm` on the
+        graph :func:`~.graph.unit_disk_graph` would build (the same edge test), tested
+        against it; False when the group is too big, lossy or would need relays.
+        """
+        w = self.world
+        reach = next(iter(posts.values()))[1]
+        keys = sorted(k for k in posts if w.alive[k])
+        n = len(keys)
+        if n == 0 or n > _SMALL_GROUP or self.settings.loss > 0.0:
+            return False
+        xy = w.position[keys].tolist()
+        ranges = w.comm_range[keys].tolist()
+        if reach is not None:
+            ranges = [min(r, reach) for r in ranges]
+        nbrs: list[list[int]] = [[] for _ in range(n)]
+        for i in range(n):
+            xi, yi = xy[i]
+            for j in range(i + 1, n):
+                dx, dy = xi - xy[j][0], yi - xy[j][1]
+                if math.sqrt(dx * dx + dy * dy) <= min(ranges[i], ranges[j]):
+                    nbrs[i].append(j)
+                    nbrs[j].append(i)
+        if reach is None:  # a split group is relayed by outsiders: the general path
+            seen_all, stack = {0}, [0]
+            while stack:
+                for j in nbrs[stack.pop()]:
+                    if j not in seen_all:
+                        seen_all.add(j)
+                        stack.append(j)
+            if len(seen_all) < n:
+                return False
+        # Hop distances from every robot (breadth first); the ball each one ends with.
+        cap = self.settings.max_rounds
+        balls: list[tuple[int, ...]] = []
+        rounds: list[int] = []
+        complete: list[bool] = []
+        for i in range(n):
+            seen = {i}
+            frontier = [i]
+            depth = 0
+            while frontier and depth < cap:
+                nxt = [j for f in frontier for j in nbrs[f] if j not in seen]
+                if not nxt:
+                    break
+                depth += 1
+                nxt = sorted(set(nxt))
+                seen.update(nxt)
+                frontier = nxt
+            whole = not any(j not in seen for f in frontier for j in nbrs[f])
+            balls.append(tuple(sorted(seen)))
+            rounds.append(depth)
+            complete.append(whole)
+        messages = sum(r * len(nb) for r, nb in zip(rounds, nbrs, strict=True))
+        idx = np.array(keys, dtype=np.int64)
+        self._account(topic, idx, np.array(rounds, dtype=np.int64), max(rounds), messages)
+        self.stats.incomplete += complete.count(False)
+        pairs = [(k + 1, posts[k][0]) for k in keys]
+        held: dict[tuple[int, ...], tuple[tuple[int, Any], ...]] = {}
+        inbox = self._inbox
+        for row, k in enumerate(keys):
+            cols = balls[row]
+            known = held.get(cols)
+            if known is None:
+                known = held[cols] = tuple([pairs[c] for c in cols])
+            at = cols.index(row)
+            items = (known[at], *known[:at], *known[at + 1 :])
+            inbox[(k, topic)] = Delivery(items, complete[row], n, known)
         delivered.update(keys)
         return True
 
