@@ -25,7 +25,7 @@ from ..negotiation import rectangle_conflict_sets, task_ranks
 from ..planning import registry
 from ..planning.api import TaskInfo
 from ..scenario.schema import Scenario, resolve_path
-from ..trees import build_tree, load_tree_file
+from ..trees import build_trees, load_tree_file
 from .metrics import Metrics
 from .robot import RobotInterface
 from .trace import Trace
@@ -128,8 +128,9 @@ class Simulation:
         n = self.world.n
         self.robots = [RobotInterface(self, k) for k in range(n)]
         self.behaviour_trees: list[RobotTree] = []
-        for k, io in enumerate(self.robots):
-            tree_ = RobotTree(build_tree(self.tree_doc, namespace=self._robot_ns(k)))
+        roots = build_trees(self.tree_doc, [self._robot_ns(k) for k in range(n)])
+        for root, io in zip(roots, self.robots, strict=True):
+            tree_ = RobotTree(root)
             tree_.setup(robot=io)
             self.behaviour_trees.append(tree_)
         self.trees: list[py_trees.behaviour.Behaviour] = [t.root for t in self.behaviour_trees]
