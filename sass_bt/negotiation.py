@@ -445,16 +445,23 @@ def rectangle_pairs(
     near = np.hypot(d[:, 0], d[:, 1]) <= reach[i] + reach[j]
     i, j, d = i[near], j[near], d[near]
     normal = np.column_stack((-axis[:, 1], axis[:, 0]))
-    apart = np.zeros(len(i), dtype=bool)
-    for test in (axis[i], normal[i], axis[j], normal[j]):
-        extent_i = half[i, 0] * np.abs(np.einsum("ij,ij->i", axis[i], test)) + half[i, 1] * np.abs(
-            np.einsum("ij,ij->i", normal[i], test)
-        )
-        extent_j = half[j, 0] * np.abs(np.einsum("ij,ij->i", axis[j], test)) + half[j, 1] * np.abs(
-            np.einsum("ij,ij->i", normal[j], test)
-        )
-        apart |= np.abs(np.einsum("ij,ij->i", d, test)) >= extent_i + extent_j
+    # The four separating axes of every pair at once, stacked on a leading axis: the same
+    # products and sums, element by element, as one axis at a time.
+    ai, ni, aj, nj = axis[i], normal[i], axis[j], normal[j]
+    tests = np.stack((ai, ni, aj, nj))
+    extent_i = half[i, 0] * np.abs(_dots(ai[None], tests)) + half[i, 1] * np.abs(
+        _dots(ni[None], tests)
+    )
+    extent_j = half[j, 0] * np.abs(_dots(aj[None], tests)) + half[j, 1] * np.abs(
+        _dots(nj[None], tests)
+    )
+    apart = (np.abs(_dots(d[None], tests)) >= extent_i + extent_j).any(axis=0)
     return np.column_stack((i[~apart], j[~apart])).astype(np.intp)
+
+
+def _dots(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Row-wise dot products of 2-vectors, ``a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]``."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
 
 
 def rectangle_conflict_sets(

@@ -63,3 +63,41 @@ def test_touching_discs_are_decided_alike_on_the_boundary() -> None:
         obs = ((gap, 0.0, 10.0),)
         fast = geometry.step_is_clear((0.0, 0.0), (0.0, 0.0), 10.0, obstacles=obs)
         assert fast == _vector_check((0.0, 0.0), (0.0, 0.0), 10.0, obs, (), (), ())
+
+
+def _rectangle_pairs_one_axis_at_a_time(pos: np.ndarray, step: np.ndarray, rad: np.ndarray):
+    """The separating-axis test as first written: one axis at a time, with einsum."""
+    from sass_bt.negotiation import step_rectangles
+
+    centre, axis, half = step_rectangles(pos, step, rad)
+    n = len(centre)
+    i, j = np.triu_indices(n, k=1)
+    reach = np.hypot(half[:, 0], half[:, 1])
+    d = centre[j] - centre[i]
+    near = np.hypot(d[:, 0], d[:, 1]) <= reach[i] + reach[j]
+    i, j, d = i[near], j[near], d[near]
+    normal = np.column_stack((-axis[:, 1], axis[:, 0]))
+    apart = np.zeros(len(i), dtype=bool)
+    for test in (axis[i], normal[i], axis[j], normal[j]):
+        ext_i = half[i, 0] * np.abs(np.einsum("ij,ij->i", axis[i], test)) + half[i, 1] * np.abs(
+            np.einsum("ij,ij->i", normal[i], test)
+        )
+        ext_j = half[j, 0] * np.abs(np.einsum("ij,ij->i", axis[j], test)) + half[j, 1] * np.abs(
+            np.einsum("ij,ij->i", normal[j], test)
+        )
+        apart |= np.abs(np.einsum("ij,ij->i", d, test)) >= ext_i + ext_j
+    return np.column_stack((i[~apart], j[~apart])).astype(np.intp)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_stacked_rectangle_test_equals_one_axis_at_a_time(seed: int) -> None:
+    from sass_bt.negotiation import rectangle_pairs
+
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 60))
+    pos = rng.uniform(0, 200, (n, 2))
+    step = rng.normal(size=(n, 2)) * rng.choice([0.0, 10.0], size=(n, 1))
+    rad = np.full(n, 10.0)
+    got = rectangle_pairs(pos, step, rad)
+    want = _rectangle_pairs_one_axis_at_a_time(pos, step, rad)
+    assert got.tolist() == want.tolist()
