@@ -43,6 +43,7 @@ class NetworkRobot:
         self.id = robot_id
         self.wants_round = False
         self.asleep = False
+        self.slept_tasks: tuple[int, ...] = ()
         self.slept_epoch = -1
         # The robot ports its tree writes (activity, routing, critical_level): see
         # sass_bt.behaviours.ports.ROBOT_PORTS; set by RobotNode once the tree is built.
@@ -88,13 +89,15 @@ class NetworkRobot:
         self.act: dict[str, Any] = {"replans": [], "reports": []}
 
     def awake(self) -> bool:
-        """A sleeping robot wakes on a new epoch, a low battery or a disc in contact."""
+        """A sleeping robot wakes on a new epoch, a low battery, a disc in contact or a
+        finished task (a seated robot then stands by, as the simulator wakes it to)."""
         if not self.asleep:
             return True
         if (
             self.slept_epoch != self.epoch()
             or self.battery <= self.port("critical_level", 0.0)
             or float(self.view["gap"][self.index]) < 0.0
+            or self.slept_tasks != self._task_ids()
         ):
             self.asleep = False
             return True
@@ -256,6 +259,10 @@ class NetworkRobot:
     def sleep(self) -> None:
         self.asleep = True
         self.slept_epoch = self.epoch()
+        self.slept_tasks = self._task_ids()
+
+    def _task_ids(self) -> tuple[int, ...]:
+        return tuple(t.id for t in self.released_tasks())
 
     def request_replan(self, reason: str = "") -> None:
         self.act["replans"].append(reason or f"robot {self.id} released its task")

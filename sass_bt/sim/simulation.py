@@ -370,9 +370,14 @@ class Simulation:
         w = self.world
         w.execute(self.commands)
         self._record_formations(self._goal_before)
+        assigned = w.assigned.copy()
         if w.advance_tasks():
             # Its group stands by; the others carry on. Only a release or a loss reselects.
             self._refresh_tasks()
+            # A seated robot sleeps through its task; when the task is done its tree has
+            # something to say (it stands by), so it is ticked again as if it had never slept.
+            for k in np.flatnonzero((assigned != 0) & (w.assigned == 0)).tolist():
+                self.robots[k].asleep = False
 
     def record(self, stages: list[str]) -> None:
         """Close the tick: tell the observers, record the trace row, advance the clock."""
