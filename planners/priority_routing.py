@@ -187,6 +187,35 @@ class PriorityRouting:
         """Where to steer: the goal, or the next corner of the way around the static discs."""
         if not self.geodesic:
             return goal
+        # Every member of a set plans the whole set past the same static discs: the target
+        # of one agent is asked for once per member and tick, and is remembered.
+        memo: dict[tuple, np.ndarray] = self.__dict__.setdefault("_target_memo", {})
+        key = (
+            position.tobytes(),
+            goal.tobytes(),
+            float(radius),
+            static_xy.tobytes(),
+            static_r.tobytes(),
+        )
+        hit = memo.get(key)
+        if hit is not None:
+            return hit
+        if len(memo) >= _CANDIDATES_KEPT:
+            memo.clear()
+        hit = self._field_target(position, goal, radius, static_xy, static_r)
+        hit = np.array(hit, dtype=float)
+        hit.flags.writeable = False
+        memo[key] = hit
+        return hit
+
+    def _field_target(
+        self,
+        position: np.ndarray,
+        goal: np.ndarray,
+        radius: float,
+        static_xy: np.ndarray,
+        static_r: np.ndarray,
+    ) -> np.ndarray:
         fields = self.__dict__.setdefault("_fields", OrderedDict())
         return shared.field_target(
             fields,
