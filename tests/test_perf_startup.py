@@ -261,9 +261,28 @@ def test_figures_drawn_by_two_processes_are_the_same_files(
     for path in alone:
         path.unlink()
     pids.unlink()
-    shared = xplot.plot_directory(tmp_path, workers=2)
+    # Forking needs a process without other threads, which a long test session may not be
+    # (its earlier tests leave some running): the two workers draw from a fresh interpreter.
+    code = f"""
+import os
+from pathlib import Path
+from sass_bt.experiments import plot as xplot
+draw = xplot._draw
+def noting(*args):
+    with open({str(pids)!r}, "a", encoding="utf-8") as fh:
+        fh.write(f"{{os.getpid()}}\\n")
+    return draw(*args)
+xplot._draw = noting
+shared = xplot.plot_directory(Path({str(tmp_path)!r}), workers=2)
+print(os.getpid())
+print("\\n".join(str(p) for p in shared))
+"""
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=300
+    ).stdout.split()
+    parent, shared = out[0], [Path(p) for p in out[1:]]
     drawn_by = pids.read_text(encoding="utf-8").split()
-    assert len(drawn_by) == 3 and str(os.getpid()) not in drawn_by
+    assert len(drawn_by) == 3 and parent not in drawn_by
     assert shared == alone  # the same files, in the same order
     assert {p.name: p.read_bytes() for p in shared} == first
     assert len(first) == 6 and all(data for data in first.values())
