@@ -202,22 +202,8 @@ class PriorityRouting:
             return hit
         if len(memo) >= _CANDIDATES_KEPT:
             memo.clear()
-        hit = self._field_target(position, goal, radius, static_xy, static_r)
-        hit = np.array(hit, dtype=float)
-        hit.flags.writeable = False
-        memo[key] = hit
-        return hit
-
-    def _field_target(
-        self,
-        position: np.ndarray,
-        goal: np.ndarray,
-        radius: float,
-        static_xy: np.ndarray,
-        static_r: np.ndarray,
-    ) -> np.ndarray:
         fields = self.__dict__.setdefault("_fields", OrderedDict())
-        return shared.field_target(
+        found = shared.field_target(
             fields,
             position,
             goal,
@@ -227,6 +213,10 @@ class PriorityRouting:
             clearance=self.clearance,
             resolution=self.resolution,
         )
+        hit = np.array(found, dtype=float)
+        hit.flags.writeable = False
+        memo[key] = hit
+        return hit
 
     def _turns(self) -> tuple[np.ndarray, np.ndarray]:
         """Cosines and sines of the detour angles (computed once per planner)."""
