@@ -67,7 +67,13 @@ class Medium:
     ) -> None:
         """One topic's exchange: DCM among its participants, then every inbox filled."""
         w = self.world
-        if self._clique(topic, posts, delivered) or self._small(topic, posts, delivered):
+        reach = next(iter(posts.values()))[1]
+        keys = sorted(k for k in posts if w.alive[k])
+        if not keys:
+            return
+        if self._clique(topic, posts, keys, reach, delivered) or self._small(
+            topic, posts, keys, reach, delivered
+        ):
             return
         taking_part = self.participants(posts, next(iter(posts.values()))[1])
         if taking_part is None:
@@ -104,14 +110,19 @@ class Medium:
             cols, known = group
             at = bisect.bisect_left(cols, row)
             if at < len(cols) and cols[at] == row:
-                items = (known[at], *known[:at], *known[at + 1 :])
+                items = _own_first(known, at)
             else:
                 items = (pairs[row], *known)
             self._inbox[(k, topic)] = Delivery(items, bool(complete[row]), len(idx), known)
             delivered.add(k)
 
     def _clique(
-        self, topic: str, posts: dict[int, tuple[Any, float | None]], delivered: set[int]
+        self,
+        topic: str,
+        posts: dict[int, tuple[Any, float | None]],
+        keys: list[int],
+        reach: float | None,
+        delivered: set[int],
     ) -> bool:
         """DCM in closed form where no message can be lost and every participant hears
         every other directly: each holds everyone's datum after one round (none alone).
@@ -119,12 +130,11 @@ class Medium:
         The same outcome as :func:`~.dcm.dcm` on the complete graph (its own clique case),
         without building the graph, its n² knowledge matrix or one bit row per robot.
         False when the exchange is not such a clique (the general path runs instead).
+        ``keys`` are the live posters, ascending.
         """
         w = self.world
-        reach = next(iter(posts.values()))[1]
-        keys = sorted(k for k in posts if w.alive[k])
         n = len(keys)
-        if n == 0 or (n > 1 and (self.settings.loss > 0.0 or self.settings.max_rounds < 1)):
+        if n > 1 and (self.settings.loss > 0.0 or self.settings.max_rounds < 1):
             return False
         idx = np.array(keys, dtype=np.int64)
         if n > 1:
@@ -136,13 +146,17 @@ class Medium:
         known = tuple([(k + 1, posts[k][0]) for k in keys])
         inbox = self._inbox
         for row, k in enumerate(keys):
-            items = (known[row], *known[:row], *known[row + 1 :]) if row else known
-            inbox[(k, topic)] = Delivery(items, True, n, known)
+            inbox[(k, topic)] = Delivery(_own_first(known, row), True, n, known)
         delivered.update(keys)
         return True
 
     def _small(
-        self, topic: str, posts: dict[int, tuple[Any, float | None]], delivered: set[int]
+        self,
+        topic: str,
+        posts: dict[int, tuple[Any, float | None]],
+        keys: list[int],
+        reach: float | None,
+        delivered: set[int],
     ) -> bool:
         """DCM without loss over a small multi-hop group, in closed form on Python lists.
 
@@ -154,10 +168,8 @@ class Medium:
         against it; False when the group is too big, lossy or would need relays.
         """
         w = self.world
-        reach = next(iter(posts.values()))[1]
-        keys = sorted(k for k in posts if w.alive[k])
         n = len(keys)
-        if n == 0 or n > _SMALL_GROUP or self.settings.loss > 0.0:
+        if n > _SMALL_GROUP or self.settings.loss > 0.0:
             return False
         xy = w.position[keys].tolist()
         ranges = w.comm_range[keys].tolist()
@@ -213,9 +225,9 @@ class Medium:
             known = held.get(cols)
             if known is None:
                 known = held[cols] = tuple([pairs[c] for c in cols])
-            at = cols.index(row)
-            items = (known[at], *known[:at], *known[at + 1 :])
-            inbox[(k, topic)] = Delivery(items, complete[row], n, known)
+            inbox[(k, topic)] = Delivery(
+                _own_first(known, cols.index(row)), complete[row], n, known
+            )
         delivered.update(keys)
         return True
 
@@ -264,3 +276,8 @@ class Medium:
     def end_tick(self) -> None:
         """Data not read by the end of a tick is stale: drop it."""
         self._inbox.clear()
+
+
+def _own_first(known: tuple[tuple[int, Any], ...], at: int) -> tuple[tuple[int, Any], ...]:
+    """A delivery's items: the robot's own pair (``known[at]``), then the others in order."""
+    return (known[at], *known[:at], *known[at + 1 :]) if at else known
