@@ -402,18 +402,12 @@ class _RouteBoard:
         """Proposals outside ``mine_set`` whose robots stand within ``near`` of (x, y) on
         both axes, in robot-id order."""
         known = self.known
-        if len(known) <= _BOARD_SCAN:
-            return tuple(
-                p
-                for p in known
-                if p[0].id not in mine_set and abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near
-            )
-        found = []
-        for i in self._candidates(x, y, near):
-            p = known[i]
-            if p[0].id not in mine_set and abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near:
-                found.append(p)
-        return tuple(found)
+        rows = range(len(known)) if len(known) <= _BOARD_SCAN else self._candidates(x, y, near)
+        return tuple(
+            p
+            for p in map(known.__getitem__, rows)
+            if p[0].id not in mine_set and abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near
+        )
 
     def _candidates(self, x: float, y: float, near: float) -> list[int]:
         """Rows of the proposals within ``near`` (a hair more) of (x, y) on both axes.
@@ -446,16 +440,14 @@ _BOARD_SCAN = 64
 def _route_board(io: Any, got: Any, broadcast: bool) -> _RouteBoard:
     """The board of the proposals in ``got``, shared by every robot of its group."""
     group = got.group
-    if group is None:
-        known = tuple(sorted((v for _, v in got.items), key=lambda p: p[0].id))
-        ident: Any = known
-    else:
-        ident = id(group)
+    # Without a group the proposals themselves are the key (hashed once per robot).
+    sorted_items = (
+        tuple(sorted(map(_DATUM, got.items), key=lambda p: p[0].id)) if group is None else None
+    )
+    ident: Any = id(group) if sorted_items is None else sorted_items
 
     def build() -> tuple[_RouteBoard, Any]:
-        nonlocal known
-        if group is not None:
-            known = tuple([v for _, v in group])
+        known = tuple(map(_DATUM, group)) if sorted_items is None else sorted_items
         statics = None
         if broadcast:
             statics = io.static_near(tuple(p[1] for p in known), _reach(io.radius, io.step_length))
@@ -576,13 +568,12 @@ class _SetOrder:
         self.ids = [m.id for m in members]
         self.first = min(self.ids)
         used = tuple(keys[: level + 1])
+        key_of = [tuple(k(m) for k in used) for m in members]
         if len(members) >= _SORT_MEMO:
             ranked = sort_queue(members, keys, level)  # the memoised sort of big sets
             at = {id(m): i for i, m in enumerate(members)}
             base = [at[id(m)] for m in ranked]
-            key_of = [tuple(k(m) for k in used) for m in members]
         else:
-            key_of = [tuple(k(m) for k in used) for m in members]
             base = sorted(range(len(members)), key=key_of.__getitem__)
         self.base = [self.ids[i] for i in base]
         # The first place of each member's tie in the stable order.
@@ -612,8 +603,6 @@ _SORT_MEMO = 64
 def _straight_is_free(mine: tuple, others: tuple, obstacles: tuple) -> bool:
     """True if the straight step keeps clear of every static disc and every nearby move."""
     me: RobotInfo = mine[0]
-    if not others:
-        return geometry.step_is_clear(mine[1], mine[2], me.radius, obstacles=obstacles)
     return geometry.step_is_clear(
         mine[1],
         mine[2],
