@@ -189,7 +189,6 @@ class PriorityRouting:
             return goal
         # Every member of a set plans the whole set past the same static discs: the target
         # of one agent is asked for once per member and tick, and is remembered.
-        memo: dict[tuple, np.ndarray] = self.__dict__.setdefault("_target_memo", {})
         key = (
             position.tobytes(),
             goal.tobytes(),
@@ -197,25 +196,35 @@ class PriorityRouting:
             static_xy.tobytes(),
             static_r.tobytes(),
         )
-        hit = memo.get(key)
-        if hit is not None:
-            return hit
-        if len(memo) >= _CANDIDATES_KEPT:
-            memo.clear()
         fields = self.__dict__.setdefault("_fields", OrderedDict())
-        found = shared.field_target(
-            fields,
-            position,
-            goal,
-            radius,
-            static_xy,
-            static_r,
-            clearance=self.clearance,
-            resolution=self.resolution,
+        return self._remember(
+            "_target_memo",
+            key,
+            lambda: shared.field_target(
+                fields,
+                position,
+                goal,
+                radius,
+                static_xy,
+                static_r,
+                clearance=self.clearance,
+                resolution=self.resolution,
+            ),
         )
-        hit = np.array(found, dtype=float)
-        hit.flags.writeable = False
-        memo[key] = hit
+
+    def _remember(self, name: str, key: tuple, compute: Any) -> np.ndarray:
+        """``compute()`` as a read-only array, kept under ``key`` in the memo ``name``.
+
+        For pure functions of their key only; a memo is dropped whole when it is full.
+        """
+        memo: dict[tuple, np.ndarray] = self.__dict__.setdefault(name, {})
+        hit = memo.get(key)
+        if hit is None:
+            if len(memo) >= _MEMO_KEPT:
+                memo.clear()
+            hit = np.array(compute(), dtype=float)
+            hit.flags.writeable = False
+            memo[key] = hit
         return hit
 
     def _turns(self) -> tuple[np.ndarray, np.ndarray]:
@@ -231,18 +240,11 @@ class PriorityRouting:
     ) -> np.ndarray:
         """:meth:`_candidates`, remembered: every member of a conflict set plans the whole
         set, so the same agent's candidates are asked for once per member and tick."""
-        memo: dict[tuple[bytes, float], np.ndarray] = self.__dict__.setdefault("_memo", {})
         # By the bytes, so that -0.0 and 0.0 are told apart as the arithmetic tells them.
-        raw = np.concatenate((position, target, goal)).tobytes()
-        key = (raw, step)
-        hit = memo.get(key)
-        if hit is None:
-            if len(memo) >= _CANDIDATES_KEPT:
-                memo.clear()
-            hit = self._candidates(position, target, goal, step)
-            hit.flags.writeable = False
-            memo[key] = hit
-        return hit
+        key = (np.concatenate((position, target, goal)).tobytes(), step)
+        return self._remember(
+            "_candidates_memo", key, lambda: self._candidates(position, target, goal, step)
+        )
 
     def _candidates(
         self, position: np.ndarray, target: np.ndarray, goal: np.ndarray, step: float
@@ -345,8 +347,8 @@ class PriorityRouting:
 # --------------------------------------------------------------------------- helpers
 
 
-_CANDIDATES_KEPT = 1 << 14
-"""Candidate lists a planner remembers (a pure function of the agent and its target)."""
+_MEMO_KEPT = 1 << 14
+"""Entries a planner's memo of candidates or of targets keeps before it starts afresh."""
 
 
 class _Discs:
