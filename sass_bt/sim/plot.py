@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
@@ -56,9 +57,12 @@ def trajectories_figure(result: RunResult) -> Figure:
     groups = task_groups(tasks)
     colours = task_colours([t.id for t in sc.tasks])
     fig = Figure(figsize=(10, 6.8), dpi=120)
+    FigureCanvasAgg(fig)  # the layout below measures text with the renderer that draws it
     ax = fig.add_subplot()
+    # Discs and lines are added as artists, not through add_patch/plot: the view is fixed by
+    # set_xlim/set_ylim below, so their data limits would be computed for nothing.
     for t in sc.tasks:
-        ax.add_patch(Circle(t.center, t.radius, fill=False, ls="--", lw=1.2, color=colours[t.id]))
+        ax.add_artist(Circle(t.center, t.radius, fill=False, ls="--", lw=1.2, color=colours[t.id]))
         ax.annotate(
             f"T{t.id}", t.center, ha="center", va="center", fontsize=11, color="0.2", weight="bold"
         )
@@ -66,14 +70,25 @@ def trajectories_figure(result: RunResult) -> Figure:
     for k in range(sc.n_robots):
         color = colours.get(int(groups[k]), NO_TASK)
         if len(pos):
-            ax.plot(pos[:, k, 0], pos[:, k, 1], "-", lw=0.9, color=color, alpha=0.85)
+            ax.add_line(Line2D(pos[:, k, 0], pos[:, k, 1], lw=0.9, color=color, alpha=0.85))
             marks = pos[step::step, k]
-            ax.plot(marks[:, 0], marks[:, 1], "o", ms=2.2, color=color, mec="0.15", mew=0.3)
-            ax.add_patch(Circle(pos[-1, k], sc.radius[k], color=color, alpha=0.9))
-        ax.add_patch(Circle(sc.positions[k], sc.radius[k], fill=False, color=color, lw=0.9))
+            ax.add_line(
+                Line2D(
+                    marks[:, 0],
+                    marks[:, 1],
+                    ls="None",
+                    marker="o",
+                    ms=2.2,
+                    color=color,
+                    mec="0.15",
+                    mew=0.3,
+                )
+            )
+            ax.add_artist(Circle(pos[-1, k], sc.radius[k], color=color, alpha=0.9))
+        ax.add_artist(Circle(sc.positions[k], sc.radius[k], fill=False, color=color, lw=0.9))
         ax.annotate(str(k + 1), sc.positions[k], fontsize=6, ha="center", va="center")
     for r in result.summary.get("vertices", []):
-        ax.plot(r[0], r[1], "kx", ms=5)
+        ax.add_line(Line2D([r[0]], [r[1]], ls="None", marker="x", color="k", ms=5))
     ax.set_xlim(0, sc.width)
     ax.set_ylim(sc.height, 0)
     ax.set_aspect("equal")
@@ -122,5 +137,25 @@ def trajectories_figure(result: RunResult) -> Figure:
 def plot_trajectories(result: RunResult, path: str | Path) -> Path:
     """Write a PNG/SVG of every robot's path, its final vertex and every task's circle."""
     path = Path(path)
-    trajectories_figure(result).savefig(path)
+    fig = trajectories_figure(result)
+    if path.suffix.lower() == ".png":
+        write_png(fig, path)
+    else:
+        fig.savefig(path)
     return path
+
+
+def write_png(fig: Figure, path: str | Path) -> None:
+    """``fig`` drawn once by its Agg canvas and written as PNG: the pixels of ``savefig``.
+
+    ``savefig`` would lay the figure out a second time before drawing it (tight_layout has
+    placed it already) and compress an opaque picture as RGBA at zlib's default level; here
+    it is RGB at level 1, about as small and twice as fast to write."""
+    from PIL import Image
+
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    canvas.draw()
+    rgba = np.asarray(canvas.buffer_rgba())
+    opaque = bool(np.all(rgba[..., 3] == 255))
+    image = Image.fromarray(np.ascontiguousarray(rgba[..., :3]) if opaque else rgba)
+    image.save(path, format="png", dpi=(fig.dpi, fig.dpi), compress_level=1)

@@ -1,0 +1,125 @@
+"""What one ``sass run`` process leaves out, and that what it draws faster is the same picture.
+
+A run imports only what it uses (the Python API, pyplot, networkx, dask, pandas and
+scipy.stats stay out); the trajectories PNG is drawn once by the figure's own Agg canvas
+and written without ``savefig``, pixel for pixel what ``savefig`` writes.
+"""
+
+from __future__ import annotations
+
+import io
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from matplotlib.colors import to_rgba
+from PIL import Image
+
+from sass_bt.scenario.schema import load_scenario
+from sass_bt.sim import plot
+from sass_bt.sim.simulation import Simulation
+
+ROOT = Path(__file__).resolve().parent.parent
+
+NOT_FOR_A_RUN = {
+    "matplotlib.pyplot",
+    "networkx",
+    "pandas",
+    "dask",
+    "scipy.stats",
+    "sass_bt.api",
+}
+
+
+def modules_after(code: str) -> set[str]:
+    """Every module a fresh interpreter holds after running ``code`` in the repository."""
+    probe = f"{code}\nimport sys\nprint(' '.join(sorted(sys.modules)))"
+    done = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    return set(done.stdout.splitlines()[-1].split())  # after anything the code printed
+
+
+def test_a_run_with_outputs_imports_only_what_it_uses(tmp_path: Path) -> None:
+    code = (
+        "from sass_bt.cli import app\n"
+        f"assert app.main(['run', 'scenarios/r5-t1.yaml', '--quiet', '--out', {str(tmp_path)!r}])"
+        " == 0\n"
+    )
+    loaded = modules_after(code)
+    assert {"sass_bt.sim.simulation", "sass_bt.sim.plot", "matplotlib.figure"} <= loaded
+    assert not loaded & NOT_FOR_A_RUN, sorted(loaded & NOT_FOR_A_RUN)
+    assert (tmp_path / "trajectories.png").is_file()
+
+
+def test_the_run_command_line_imports_no_plotting_before_the_run() -> None:
+    code = (
+        "from sass_bt.cli import app\n"
+        "argv = ['run', 'scenarios/r5-t1.yaml', '--out', 'x']\n"
+        "assert app.build_parser(argv).parse_args(argv).func is app.cmd_run\n"
+        "import sass_bt.sim.simulation, sass_bt.outputs, sass_bt.replay.timeline\n"
+    )
+    loaded = modules_after(code)
+    assert "sass_bt.sim.simulation" in loaded
+    assert not {m for m in loaded if m.split(".")[0] in ("matplotlib", "PIL")}
+    assert not loaded & NOT_FOR_A_RUN
+
+
+@pytest.fixture(scope="module")
+def result() -> Any:
+    return Simulation(load_scenario(ROOT / "scenarios/r10-t2.yaml")).run()
+
+
+def _pixels(source: Any) -> np.ndarray:
+    return np.asarray(Image.open(source).convert("RGBA"))
+
+
+def test_the_png_has_exactly_the_pixels_of_savefig(result: Any, tmp_path: Path) -> None:
+    fast = _pixels(plot.plot_trajectories(result, tmp_path / "fast.png"))
+    buf = io.BytesIO()
+    plot.trajectories_figure(result).savefig(buf, format="png")
+    slow = _pixels(buf)
+    assert fast.shape == slow.shape == (816, 1200, 4)
+    np.testing.assert_array_equal(fast, slow)
+    # an opaque picture, written as RGB
+    assert Image.open(tmp_path / "fast.png").mode == "RGB"
+
+
+def test_a_transparent_figure_keeps_its_alpha(result: Any, tmp_path: Path) -> None:
+    fig = plot.trajectories_figure(result)
+    fig.patch.set_alpha(0.0)
+    plot.write_png(fig, tmp_path / "clear.png")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", facecolor="none")
+    clear = _pixels(tmp_path / "clear.png")
+    assert Image.open(tmp_path / "clear.png").mode == "RGBA"
+    assert clear[0, 0, 3] == 0  # the corner shows through
+    np.testing.assert_array_equal(clear, _pixels(buf))
+
+
+def test_the_png_shows_each_robot_where_it_ended_in_its_groups_colour(
+    result: Any, tmp_path: Path
+) -> None:
+    fig = plot.trajectories_figure(result)
+    plot.write_png(fig, tmp_path / "t.png")
+    image = np.asarray(Image.open(tmp_path / "t.png").convert("RGB")).astype(float)
+    assert image.shape == (816, 1200, 3)
+    sc = result.scenario
+    groups = plot.task_groups(np.array(result.trace.tasks))
+    colours = plot.task_colours([t.id for t in sc.tasks])
+    palette = {tid: np.array(to_rgba(c)[:3]) * 255 for tid, c in colours.items()}
+    palette[0] = np.array(plot.NO_TASK[:3]) * 255
+    assert len({int(g) for g in groups}) >= 2  # the colours must tell groups apart
+    ax = fig.axes[0]
+    end = result.trace.position_array()[-1]
+    for k in range(sc.n_robots):
+        # inside the disc, right of the time mark (and the vertex's 'x') at its centre
+        x, y = ax.transData.transform((end[k, 0] + 0.6 * sc.radius[k], end[k, 1]))
+        pixel = image[round(image.shape[0] - y), round(x)]
+        nearest = min(palette, key=lambda tid: float(np.abs(palette[tid] - pixel).sum()))
+        assert nearest == int(groups[k]), (k, pixel, palette)
+    # and the background stays white where nothing is drawn: the figure's corner
+    assert (image[2, 2] == 255).all()
