@@ -80,12 +80,41 @@ class Comparison:
 
 
 def _wilcoxon(diffs: list[float]) -> float | None:
+    """``scipy.stats.wilcoxon(nonzero).pvalue``, the tied small samples made fast.
+
+    With ties and at most 13 pairs scipy runs an exact permutation test over the 2**n sign
+    flips, but evaluates its statistic flip by flip (a second per test). The same test
+    with the statistic evaluated for every flip at once gives the same p-value (the
+    statistic is a sum of half-integer ranks, exact in floating point)."""
     nonzero = [d for d in diffs if d != 0]
     if not nonzero:
         return None
-    from scipy.stats import wilcoxon
+    from scipy import stats
 
-    return float(wilcoxon(nonzero).pvalue)
+    if len(nonzero) <= _EXACT_PAIRS and len({abs(d) for d in nonzero}) < len(nonzero):
+        test = stats.permutation_test(
+            (nonzero,),
+            _signed_rank_sum,
+            permutation_type="samples",
+            vectorized=True,
+            alternative="two-sided",
+            axis=-1,
+        )
+        return float(test.pvalue)
+    return float(stats.wilcoxon(nonzero).pvalue)
+
+
+_EXACT_PAIRS = 13
+"""scipy's limit for the exact permutation test of tied samples (2**13 < 9999 resamples)."""
+
+
+def _signed_rank_sum(d: Any, axis: int = -1) -> Any:
+    """The sum of the ranks of ``|d|`` where ``d > 0`` (Wilcoxon's R+), along ``axis``."""
+    import numpy as np
+    from scipy.stats import rankdata
+
+    d = np.asarray(d, dtype=float)
+    return np.sum((d > 0) * rankdata(np.abs(d), axis=axis), axis=axis)
 
 
 IMPROVED_ROUTING = "priority-stop-go"
