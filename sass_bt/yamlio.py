@@ -33,12 +33,32 @@ class _LimitError(Exception):
         self.problem, self.line, self.fix = problem, line, fix
 
 
-class _BoundedLoader(yaml.SafeLoader):
-    """The safe composer with a bound on nesting (it recurses once per level)."""
+class _DepthBound(yaml.composer.Composer):
+    """The composer with a bound on nesting (it recurses once per level), over the events
+    of either parser."""
 
-    def __init__(self, stream: str) -> None:
-        super().__init__(stream)
-        self._depth = 0
+    _depth = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        events = (yaml.MappingStartEvent, yaml.SequenceStartEvent)
+        if self.check_event(*events):  # type: ignore[attr-defined]
+            self._depth += 1
+            if self._depth > limits.MAX_DEPTH:
+                mark = self.peek_event().start_mark  # type: ignore[attr-defined]
+                raise _LimitError(
+                    f"nested more than {limits.MAX_DEPTH} levels deep",
+                    mark.line + 1,
+                    f"the limit is {limits.MAX_DEPTH} levels of mappings and lists",
+                )
+            try:
+                return super().compose_node(parent, index)
+            finally:
+                self._depth -= 1
+        return super().compose_node(parent, index)
+
+
+class _BoundedLoader(_DepthBound, yaml.SafeLoader):
+    """The safe composer, all in Python, with a bound on nesting."""
 
     def fetch_flow_collection_start(self, token_class: Any) -> None:
         # The scanner looks ahead over a whole flow collection, at a cost that grows with
@@ -51,21 +71,29 @@ class _BoundedLoader(yaml.SafeLoader):
             )
         super().fetch_flow_collection_start(token_class)
 
-    def compose_node(self, parent: Any, index: Any) -> Any:
-        if self.check_event(yaml.MappingStartEvent, yaml.SequenceStartEvent):
-            self._depth += 1
-            if self._depth > limits.MAX_DEPTH:
-                mark = self.peek_event().start_mark
-                raise _LimitError(
-                    f"nested more than {limits.MAX_DEPTH} levels deep",
-                    mark.line + 1,
-                    f"the limit is {limits.MAX_DEPTH} levels of mappings and lists",
-                )
-            try:
-                return super().compose_node(parent, index)
-            finally:
-                self._depth -= 1
-        return super().compose_node(parent, index)
+
+def _libyaml_loader() -> type | None:
+    """:class:`_BoundedLoader` with libyaml's scanner and parser under the same Python
+    composer and bound: the same nodes, marks and limits, several times faster."""
+    try:
+        from yaml._yaml import CParser
+    except ImportError:  # PyYAML built without libyaml
+        return None
+
+    class FastLoader(_DepthBound, CParser, yaml.resolver.Resolver):
+        def __init__(self, stream: str) -> None:
+            CParser.__init__(self, stream)
+            _DepthBound.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+
+    return FastLoader
+
+
+_FastLoader = _libyaml_loader()
+_LIBYAML_ONLY = frozenset("\t?\x85\u2028\u2029\ufeff")
+"""Characters libyaml takes where PyYAML may refuse them (a tab as separation, '?' inside a
+plain scalar of a flow collection, Unicode line breaks, a byte-order mark): a text holding
+one is read in pure Python alone, so both accept the same texts."""
 
 
 def _expanded_size(root: yaml.Node) -> int:
@@ -215,23 +243,17 @@ def load_yaml(path: str | Path) -> tuple[Any, Located]:
 
 
 def parse_yaml(text: str, *, path: str) -> tuple[Any, Located]:
-    """Parse YAML ``text`` (read from ``path``) as plain data, within :mod:`sass_bt.limits`."""
-    loader = _BoundedLoader(text)
+    """Parse YAML ``text`` (read from ``path``) as plain data, within :mod:`sass_bt.limits`.
+
+    libyaml reads it when installed; any text it refuses is read again in pure Python, so
+    every error (and anything libyaml alone would refuse) reads as it always did."""
+    if _FastLoader is not None and not _LIBYAML_ONLY & set(text):
+        try:
+            return _parse(_FastLoader(text))
+        except Exception:  # whatever went wrong, the Python reader says it as it always did
+            pass
     try:
-        node = loader.get_single_node()
-        if node is None:
-            return None, {}
-        _check_tags(node)
-        size = _expanded_size(node)
-        if size > limits.MAX_YAML_NODES:
-            raise _LimitError(
-                f"aliases expand to more than {limits.MAX_YAML_NODES} values",
-                node.start_mark.line + 1,
-                f"the limit is {limits.MAX_YAML_NODES} values; write the data out without "
-                "nested aliases",
-            )
-        builder = _Builder()
-        data = builder.build(node)
+        return _parse(_BoundedLoader(text))  # its reader refuses control characters at once
     except _LimitError as exc:
         raise SassError(exc.problem, file=path, line=exc.line, fix=exc.fix) from None
     except yaml.YAMLError as exc:
@@ -247,9 +269,27 @@ def parse_yaml(text: str, *, path: str) -> tuple[Any, Located]:
         raise SassError(
             "nested too deeply", file=path, fix=f"the limit is {limits.MAX_DEPTH} levels"
         ) from None
+
+
+def _parse(loader: Any) -> tuple[Any, Located]:
+    """The data and lines of the one document ``loader`` reads (then disposed of)."""
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None, {}
+        _check_tags(node)
+        size = _expanded_size(node)
+        if size > limits.MAX_YAML_NODES:
+            raise _LimitError(
+                f"aliases expand to more than {limits.MAX_YAML_NODES} values",
+                node.start_mark.line + 1,
+                f"the limit is {limits.MAX_YAML_NODES} values; write the data out without "
+                "nested aliases",
+            )
+        builder = _Builder()
+        return builder.build(node), builder.lines
     finally:
         loader.dispose()
-    return data, builder.lines
 
 
 def line_of(lines: Located, path: tuple[str | int, ...]) -> int | None:

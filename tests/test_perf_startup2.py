@@ -1,13 +1,16 @@
-"""What one ``sass run`` process leaves out, and that what it draws faster is the same picture.
+"""What one ``sass run`` process leaves out, and that what it does faster comes out the same.
 
 A run imports only what it uses (the Python API, pyplot, networkx, dask, pandas and
 scipy.stats stay out); the trajectories PNG is drawn once by the figure's own Agg canvas
-and written without ``savefig``, pixel for pixel what ``savefig`` writes.
+and written without ``savefig``, pixel for pixel what ``savefig`` writes; YAML is scanned
+by libyaml under the same composer and limits, with the same data, lines and errors as the
+pure-Python reader.
 """
 
 from __future__ import annotations
 
 import io
+import random
 import subprocess
 import sys
 from pathlib import Path
@@ -18,6 +21,8 @@ import pytest
 from matplotlib.colors import to_rgba
 from PIL import Image
 
+from sass_bt import yamlio
+from sass_bt.errors import SassError
 from sass_bt.scenario.schema import load_scenario
 from sass_bt.sim import plot
 from sass_bt.sim.simulation import Simulation
@@ -123,3 +128,77 @@ def test_the_png_shows_each_robot_where_it_ended_in_its_groups_colour(
         assert nearest == int(groups[k]), (k, pixel, palette)
     # and the background stays white where nothing is drawn: the figure's corner
     assert (image[2, 2] == 255).all()
+
+
+# --------------------------------------------------------------------------- YAML
+
+
+def _read(loader: Any, text: str) -> tuple[str, Any]:
+    try:
+        return "ok", yamlio._parse(loader(text))
+    except Exception as exc:  # the kind of failure is compared, not its wording
+        return "error", type(exc).__name__
+
+
+def _data_files() -> list[Path]:
+    dirs = ("scenarios", "trees", "tests", "examples")
+    return sorted(p for d in dirs for p in (ROOT / d).rglob("*.yaml"))
+
+
+needs_libyaml = pytest.mark.skipif(yamlio._FastLoader is None, reason="PyYAML without libyaml")
+
+
+@needs_libyaml
+def test_libyaml_reads_every_shipped_file_as_the_python_reader_does() -> None:
+    files = _data_files()
+    assert len(files) > 30
+    for path in files:
+        text = path.read_text(encoding="utf-8")
+        fast, slow = _read(yamlio._FastLoader, text), _read(yamlio._BoundedLoader, text)
+        if fast[0] == "ok" or slow[0] == "ok":
+            assert fast == slow, path  # the same values and the same line of every key path
+
+
+@needs_libyaml
+def test_texts_libyaml_alone_would_take_go_to_the_python_reader() -> None:
+    for text in ("a:\t1\n", "{p?atience: 6}\n", "a: 1\n\ufeff\x85b: 2\n"):
+        assert _read(yamlio._FastLoader, text)[0] == "ok"  # libyaml takes it ...
+        assert _read(yamlio._BoundedLoader, text)[0] == "error"  # ... PyYAML does not
+        with pytest.raises(SassError, match="YAML syntax error"):
+            yamlio.parse_yaml(text, path="x.yaml")
+
+
+@needs_libyaml
+def test_mutated_files_are_accepted_and_read_alike(monkeypatch: pytest.MonkeyPatch) -> None:
+    rng = random.Random(7)
+    texts = [p.read_text(encoding="utf-8")[:2000] for p in _data_files()]
+    pieces = [*":-[]{},#&*!|>'\"\t ?\n", "- ", ": ", "\n  ", "<<", "&a", "*a", "!!str", "\x85"]
+    outcomes = set()
+    for _ in range(400):
+        chars = list(rng.choice(texts))
+        for _ in range(rng.randint(1, 4)):
+            at = rng.randrange(len(chars) + 1)
+            if rng.random() < 0.5:
+                chars.insert(at, rng.choice(pieces))
+            elif chars:
+                del chars[min(at, len(chars) - 1)]
+        text = "".join(chars)
+        got = _outcome(text)
+        monkeypatch.setattr(yamlio, "_FastLoader", None)
+        assert got == _outcome(text), text
+        monkeypatch.undo()
+        outcomes.add(got[0])
+    assert outcomes == {"ok", "error"}
+
+
+def _outcome(text: str) -> tuple[str, Any]:
+    try:
+        return "ok", yamlio.parse_yaml(text, path="x.yaml")
+    except SassError as exc:
+        return "error", str(exc)  # the same message, word for word
+
+
+def test_a_control_character_is_one_line_not_a_traceback() -> None:
+    for text in ("a: \x00\n", "a: \ud800\n"):  # refused by the reader before any parsing
+        with pytest.raises(SassError, match="special characters are not allowed"):
+            yamlio.parse_yaml(text, path="x.yaml")
