@@ -49,14 +49,14 @@ def site(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     import planners.greedy  # noqa: F401  (imported before sys.path is narrowed)
 
     monkeypatch.setattr(sys, "path", [str(tmp_path)])
-    monkeypatch.setattr(registry, "_SCAN", [None, {}])
+    monkeypatch.setattr(registry, "_SCAN", [None, {}, None, {}])
     os.utime(tmp_path, ns=(LONG_AGO, LONG_AGO))
     return tmp_path
 
 
 @pytest.fixture
 def scans(monkeypatch: pytest.MonkeyPatch) -> list[str]:
-    """The groups ``importlib.metadata`` was asked for, in order."""
+    """The groups ``importlib.metadata`` was asked for, in order (``""``: every group)."""
     calls: list[str] = []
     real: Callable[..., Any] = metadata.entry_points
 
@@ -74,7 +74,7 @@ def test_an_unchanged_path_is_scanned_once(site: Path, scans: list[str]) -> None
         assert type(registry.create("formation", "copy-a")).__name__ == "GreedyNearestFormation"
         assert list(registry.available("formation")) == ["copy-a"]
         assert list(registry.available("routing")) == []
-    assert scans == ["sass_bt.planners.formation", "sass_bt.planners.routing"]
+    assert scans == [""]  # one read of the metadata for both groups
 
 
 def test_a_planner_installed_later_is_found(site: Path, scans: list[str]) -> None:
@@ -122,7 +122,8 @@ def test_entry_points_of_other_groups_are_reused_too(site: Path, scans: list[str
         assert registry.resolve_entry_point(group, "copy-a", what="node").__name__ == (
             "GreedyNearestFormation"
         )
-    assert scans == [group]
+    assert registry.installed_entry_points("sass_bt.nodes") == ()
+    assert scans == [""]
     with pytest.raises(PlannerError, match="unknown node 'copy-z'"):
         registry.resolve_entry_point(group, "copy-z", what="node")
 

@@ -36,6 +36,8 @@ NOT_FOR_A_RUN = {
     "dask",
     "scipy.stats",
     "sass_bt.api",
+    "sass_bt.trees.xml",  # BT.CPP XML trees only
+    "xml.etree.ElementTree",
 }
 
 

@@ -161,8 +161,10 @@ _RACY_NS = 2_000_000_000
 """A directory changed this recently may change again within its clock's granularity
 without its modification time moving: its scan is not reused."""
 
-_SCAN: list[Any] = [None, {}]
-"""The groups read in the current path state: ``[path state, {group: entry points}]``."""
+_SCAN: list[Any] = [None, {}, None, {}]
+"""What was read in the current path state: ``[path state, {group: entry points}, every
+entry point of every group, {distribution: (name, version)}]``; every entry point is read
+once, then each group selected from it."""
 
 
 def _path_state() -> tuple[Any, ...]:
@@ -183,22 +185,24 @@ def _entry_points(group: str, *, fresh: bool = False) -> tuple[_EntryPoint, ...]
     """The entry points of ``group``, in discovery order, duplicates included.
 
     Reading them parses every installed distribution's metadata (tens of milliseconds), so
-    a scan is reused while the path entries and their modification times stay the same;
-    ``fresh`` rescans, past ``importlib``'s own caches too (a name not found may have been
-    installed since). Directories modified in the last two seconds are not trusted to show
-    a further change."""
+    it is done once for every group at a time, and reused while the path entries and their
+    modification times stay the same; ``fresh`` rescans, past ``importlib``'s own caches too
+    (a name not found may have been installed since). Directories modified in the last two
+    seconds are not trusted to show a further change."""
     state = _path_state()
     if fresh or _SCAN[0] != state:
         if fresh:
             importlib.invalidate_caches()
             metadata.MetadataPathFinder().invalidate_caches()  # not done above in 3.11
-        _SCAN[:] = [None, {}]
+        _SCAN[:] = [None, {}, None, {}]
     scanned: dict[str, tuple[_EntryPoint, ...]] = _SCAN[1]
     if group not in scanned:
         now = time.time_ns()
-        dists: dict[int, tuple[str | None, str | None]] = {}  # METADATA parsed once per dist
+        if _SCAN[2] is None:
+            _SCAN[2] = metadata.entry_points()  # every group: each group selects from it
+        dists: dict[int, tuple[str | None, str | None]] = _SCAN[3]  # METADATA parsed once
         found = []
-        for ep in metadata.entry_points(group=group):
+        for ep in _SCAN[2].select(group=group):
             dist = ep.dist
             if id(dist) not in dists:
                 dists[id(dist)] = (None, None) if dist is None else (dist.name, dist.version)
@@ -208,9 +212,15 @@ def _entry_points(group: str, *, fresh: bool = False) -> tuple[_EntryPoint, ...]
         if all(mtime < now - _RACY_NS for mtime in mtimes):
             _SCAN[0] = state
         else:
-            _SCAN[:] = [None, {}]  # used once, not kept
+            _SCAN[:] = [None, {}, None, {}]  # used once, not kept
             return tuple(found)
     return scanned[group]
+
+
+def installed_entry_points(group: str) -> tuple[_EntryPoint, ...]:
+    """The entry points of ``group`` (name, value, distribution, version), from the scan
+    every group shares."""
+    return _entry_points(group)
 
 
 def _scan(kind: str, *, fresh: bool = False) -> list[PlannerSpec]:

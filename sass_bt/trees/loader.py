@@ -19,7 +19,6 @@ from .. import limits
 from ..behaviours.needs import LEVELS
 from ..errors import SassError, TreeError, closest, did_you_mean
 from ..yamlio import Located, line_of, load_yaml
-from . import xml
 from .build import build_tree, expand, tree_path
 from .model import (
     CONTROL_PARAMS,
@@ -956,6 +955,8 @@ def import_xml(path: str | Path) -> TreeDocument:
 
 def check_xml_file(path: str | Path) -> tuple[TreeDocument | None, list[TreeError]]:
     """Like :func:`check_tree_file`, for a BehaviorTree.CPP XML file."""
+    from . import xml  # only for XML files: a YAML tree needs neither it nor its parser
+
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:

@@ -160,16 +160,19 @@ def plugin_nodes() -> PluginNodes:
     modules), as for planners. A plugin that does not import, is not a py_trees behaviour,
     shadows a built-in or is registered twice is a problem of that name, not of the others.
     """
+    from ..planning import registry  # one scan of the installed metadata for every group
+
     own = _own_node_types()
-    found: dict[str, list[metadata.EntryPoint]] = {}
-    for ep in metadata.entry_points(group=NODE_GROUP):
+    found: dict[str, list[Any]] = {}
+    for ep in registry.installed_entry_points(NODE_GROUP):
         found.setdefault(ep.name, []).append(ep)
     types: dict[str, type] = {}
     origins: dict[str, str] = {}
     problems: dict[str, str] = {}
     for name, eps in sorted(found.items()):
         where = [
-            f"{ep.dist.name} {ep.dist.version} ({ep.value})" if ep.dist else ep.value for ep in eps
+            f"{ep.distribution} {ep.version} ({ep.value})" if ep.distribution else ep.value
+            for ep in eps
         ]
         if len(eps) > 1:
             problems[name] = f"registered more than once: {'; '.join(where)}"
@@ -178,7 +181,7 @@ def plugin_nodes() -> PluginNodes:
             problems[name] = f"{where[0]} shadows the built-in node type '{name}'"
             continue
         try:
-            cls = eps[0].load()
+            cls = metadata.EntryPoint(name, eps[0].value, NODE_GROUP).load()
         except Exception as exc:  # a broken plugin must not stop the others
             problems[name] = f"{where[0]} does not import: {type(exc).__name__}: {exc}"
             continue
