@@ -225,41 +225,83 @@ def numpy_lower_bound(n: int = 1000, repeats: int = 20) -> float:
 # ----------------------------------------------------------------------------- scaling
 
 
+PITCH = (440.0, 480.0)
+"""Centre-to-centre spacing of the task grid, x and y. Twenty robots form a ring of radius
+163 px (``formation.formation_radius``), so neighbouring formations keep corridors of 94 px
+and 134 px, two to three robots wide: close enough to crowd, never overlapping."""
+BENCH_ENERGY = {"move": 0.01, "idle": 0.004, "comm_round": 0.001}
+"""The paper's costs divided by ten: batteries ten times the paper's robots', for a world
+five times as wide (docs/model.md, "The benchmark missions")."""
+
+
 def scaling_scenario(n: int) -> dict:
-    """A mission of ``n`` robots and ``n / 20`` tasks at the density of R1000+T50."""
+    """A mission of ``n`` robots and ``n / 20`` tasks at the density of R1000+T50.
+
+    The robots stand on the left at a fixed density (a band 1350 √(n/1000) px wide and
+    3000 √(n/1000) px high); the tasks are a grid of :data:`PITCH` to their right, row by
+    row, as many rows as the height holds.
+    """
     scale = (n / 1000.0) ** 0.5
-    width, height = 4500.0 * scale, 3000.0 * scale
-    cols = max(round(9 * scale), 1)
-    tasks = []
+    band, height = 1350.0 * scale, 3000.0 * scale
     n_tasks = max(n // 20, 1)
+    rows = max(1, int((height - 600.0) // PITCH[1]) + 1)
+    cols = -(-n_tasks // rows)
+    x0 = band + 450.0
+    tasks = []
     for k in range(n_tasks):
         row, col = divmod(k, cols)
         tasks.append(
             {
                 "id": k + 1,
-                "center": [0.4 * width + (0.55 * width) * (col + 0.5) / cols, 300 + 480 * row],
+                "center": [x0 + PITCH[0] * col, 300.0 + PITCH[1] * row],
                 "radius": 80,
                 "duration": 50,
                 "release": {"tick": RELEASE},
             }
         )
+    width = x0 + PITCH[0] * (cols - 1) + 300.0
+    world_height = max(height, 600.0 + PITCH[1] * (-(-n_tasks // cols) - 1))
     return {
         "name": f"scaling-r{n}",
         "description": f"Scaling: {n} robots at the density of R1000+T50.",
         "seed": 1,
         "tick_limit": 3000,
         "law": "T+Low_E",
-        "world": {"width": width, "height": max(height, 480.0 * (n_tasks // cols + 1))},
+        "energy": dict(BENCH_ENERGY),
+        "world": {"width": width, "height": world_height},
         "robots": {
             "count": n,
             "radius": 10,
             "step": 10,
-            "comm_range": 2.0 * max(width, height),
+            "comm_range": 2.0 * max(width, world_height),
             "battery": {"distribution": "normal", "mean": 90, "std": 10},
-            "layout": {"random": {"x": [20, 0.3 * width], "y": [20, height - 20], "spacing": 30}},
+            "layout": {"random": {"x": [20, band], "y": [20, height - 20], "spacing": 30}},
         },
         "tasks": tasks,
     }
+
+
+def mission_name(n: int) -> str:
+    return f"r{n}-t{max(n // 20, 1)}"
+
+
+def mission_yaml(n: int) -> str:
+    """The text of ``scenarios/bench/r{n}-t{n/20}.yaml``: :func:`scaling_scenario` under
+    its mission name (``--write-mission N`` writes it; a test keeps the file in step)."""
+    import yaml
+
+    mission = scaling_scenario(n)
+    mission["name"] = mission_name(n)
+    mission["description"] = (
+        f"Benchmark: {n} robots, {len(mission['tasks'])} tasks, seeded random layout."
+    )
+    head = (
+        f"# {mission['description']}\n"
+        f"# Written by `benchmarks/bench.py --write-mission {n}` (scaling_scenario): robots on\n"
+        "# the left, the tasks a grid whose formations never overlap, batteries ten times the\n"
+        '# paper\'s (docs/model.md, "The benchmark missions").\n'
+    )
+    return head + yaml.safe_dump(mission, sort_keys=False, default_flow_style=None)
 
 
 def _scaling_point(n: int, ticks: int) -> dict:
@@ -396,7 +438,21 @@ def main() -> int:
     )
     ap.add_argument("--scaling-ticks", type=int, default=5, help="routing ticks per N")
     ap.add_argument("--no-scaling", action="store_true", help="skip the scaling curve")
+    ap.add_argument(
+        "--write-mission",
+        type=int,
+        metavar="N",
+        help="write the benchmark mission of N robots to scenarios/bench/ and stop",
+    )
     args = ap.parse_args()
+    if args.write_mission:
+        text = mission_yaml(args.write_mission)
+        out = ROOT / "scenarios" / "bench" / f"{mission_name(args.write_mission)}.yaml"
+        tmp = out.with_suffix(".yaml.tmp")
+        tmp.write_text(text, encoding="utf-8")
+        tmp.replace(out)
+        print(f"wrote {out.relative_to(ROOT)}")
+        return 0
     if args.child:
         print(json.dumps(_mission(args.child, args.variant, args.max_ticks)))
         return 0

@@ -74,3 +74,36 @@ def test_variants_route_by_the_planner_and_round_they_name() -> None:
         "local",
     )
     assert paper.planners["selection"] == scenario.planners["selection"]
+
+
+def test_r1000_mission_file_is_the_generators_mission() -> None:
+    bench = _bench()
+    text = (ROOT / "scenarios" / "bench" / "r1000-t50.yaml").read_text(encoding="utf-8")
+    assert text == bench.mission_yaml(1000)
+
+
+def test_benchmark_formations_never_overlap_and_robots_keep_their_density() -> None:
+    """Twenty robots a task ring their task at the widened formation radius; rings of
+    neighbouring tasks keep a corridor at least two robots wide at every N."""
+    from sass_bt.formation import formation_radius
+
+    bench = _bench()
+    ring = formation_radius(80.0, 20, 10.0)
+    band_area = {}
+    for n in (20, 200, 1000, 5000):
+        mission = bench.scaling_scenario(n)
+        centres = np.array([t["center"] for t in mission["tasks"]], dtype=float)
+        assert len(centres) == max(n // 20, 1)
+        if len(centres) > 1:
+            gaps = np.hypot(*(centres[:, None, :] - centres[None, :, :]).transpose(2, 0, 1))
+            np.fill_diagonal(gaps, np.inf)
+            assert gaps.min() >= 2 * (ring + 10.0) + 2 * 20.0
+        world = mission["world"]
+        assert (centres[:, 0] + ring + 10.0 <= world["width"]).all()
+        assert (centres[:, 1] - ring - 10.0 >= 0.0).all()
+        assert (centres[:, 1] + ring + 10.0 <= world["height"]).all()
+        (x0, x1), (y0, y1) = (mission["robots"]["layout"]["random"][k] for k in ("x", "y"))
+        assert x1 < centres[:, 0].min() - ring - 10.0  # robots start clear of every ring
+        band_area[n] = (x1 - x0) * (y1 - y0) / n
+    # The same area per robot at every N (to within the fixed 20 px margins).
+    assert max(band_area.values()) / min(band_area.values()) < 1.25
