@@ -13,6 +13,7 @@ File layout (gzip JSON)::
 
 from __future__ import annotations
 
+import functools
 import gzip
 import json
 from collections.abc import Callable, Sequence
@@ -27,7 +28,9 @@ from .build import tree_path
 FILE_NAME = "tree_status.json.gz"
 FORMAT = 1
 STATUSES = ("INVALID", "RUNNING", "SUCCESS", "FAILURE")
-_INDEX = {py_trees.common.Status(s): i for i, s in enumerate(STATUSES)}
+_INDEX = {id(py_trees.common.Status(s)): i for i, s in enumerate(STATUSES)}
+"""Status index by the member's identity: an Enum member hashes in Python, ``id`` in C, and
+the recorder looks up every node of every tree after every tick."""
 
 
 def node_paths(
@@ -65,6 +68,7 @@ class StatusRecorder:
         self._robots: list[tuple[int, list[py_trees.behaviour.Behaviour], list[int]]] = []
         self._paths: dict[int, list[str]] = {}
         self._changes: dict[int, list[list[int]]] = {}
+        self._seen: dict[int, list[py_trees.common.Status]] = {}
         for k, root in enumerate(roots):
             rid = k + 1
             if wanted is not None and rid not in wanted:
@@ -82,13 +86,34 @@ class StatusRecorder:
     def _record(
         self, rid: int, nodes: list[py_trees.behaviour.Behaviour], last: list[int], tick: int
     ) -> None:
+        now = [node.status for node in nodes]
+        if now == self._seen.get(rid):
+            return  # most ticks change nothing: one comparison of identities in C
+        self._seen[rid] = now
         changes = self._changes[rid]
         index = _INDEX
-        for i, node in enumerate(nodes):
-            s = index[node.status]
+        for i, status in enumerate(now):
+            s = index[id(status)]
             if s != last[i]:
                 last[i] = s
                 changes.append([tick, i, s])
+
+    def after_tick(self, robot: int, *, clock: Callable[[], int]) -> Callable[[], None]:
+        """What :meth:`visitor` does after each tick of robot ``robot``'s tree, as a plain
+        callable: a tree that calls it needs no py_trees visitor walk over every node."""
+        for rid, nodes, last in self._robots:
+            if rid == robot:
+                return functools.partial(self._record_now, rid, nodes, last, clock)
+        return _nothing  # a robot not recorded
+
+    def _record_now(
+        self,
+        rid: int,
+        nodes: list[py_trees.behaviour.Behaviour],
+        last: list[int],
+        clock: Callable[[], int],
+    ) -> None:
+        self._record(rid, nodes, last, clock())
 
     def visitor(self, robot: int, *, clock: Callable[[], int]) -> py_trees.visitors.VisitorBase:
         """A visitor for robot ``robot``'s :class:`py_trees.trees.BehaviourTree`: after each
@@ -110,7 +135,8 @@ class StatusRecorder:
 
     def write(self, path: str | Path) -> None:
         """Write the recording as gzip JSON (conventionally ``tree_status.json.gz``)."""
-        data = json.dumps(self.to_json(), separators=(",", ":")).encode()
+        # a fresh tree of lists and ints: no cycle to look for (a third faster)
+        data = json.dumps(self.to_json(), separators=(",", ":"), check_circular=False).encode()
         with gzip.open(path, "wb", compresslevel=6) as fh:
             fh.write(data)
 
@@ -136,6 +162,10 @@ class _Visitor(py_trees.visitors.VisitorBase):
 
     def finalise(self) -> None:
         self._recorder._record(self._rid, self._nodes, self._last, self._clock())
+
+
+def _nothing() -> None:
+    return None
 
 
 def read_recording(path: str | Path) -> dict[str, Any]:
