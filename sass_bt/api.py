@@ -57,7 +57,7 @@ class Result:
     """One run: what ``sass run`` prints and writes, as Python objects."""
 
     status: str
-    """``completed``, ``tick_limit`` or ``all_dead``."""
+    """``completed``, ``stalled``, ``tick_limit`` or ``all_dead``."""
     ticks: int
     summary: dict[str, Any]
     """The run's summary (``summary.json`` of ``sass run --out``)."""

@@ -51,6 +51,18 @@ def dropped_params_notes(
     return notes
 
 
+def _stall_note(s: dict[str, Any]) -> str:
+    """What a run that stopped advancing leaves behind, for the status row."""
+    if s["status"] != "stalled":
+        return ""
+    ids = s.get("short_of_goal", [])
+    shown = ", ".join(str(i) for i in ids[:12]) + (", ..." if len(ids) > 12 else "")
+    return (
+        f"; nothing advanced for the last {s.get('stall_ticks', '?')} ticks"
+        f" ({len(ids)} robots short of their goal: {shown or 'none'})"
+    )
+
+
 def format_summary(s: dict[str, Any], *, dt: float | None = None) -> str:
     """The end-of-run table; ``dt`` (the scenario's ``world.dt``, seconds a tick stands
     for) adds the mission time in seconds."""
@@ -64,7 +76,7 @@ def format_summary(s: dict[str, Any], *, dt: float | None = None) -> str:
             f"{s['status']} after {s['ticks']} ticks"
             + (f" ({s['ticks'] * dt:g} s)" if dt is not None else "")
             + ", "
-            f"{s['tasks_completed']}/{s['tasks_total']} tasks completed",
+            f"{s['tasks_completed']}/{s['tasks_total']} tasks completed" + _stall_note(s),
         ),
         (
             "conflicts (paper)",

@@ -109,7 +109,7 @@ class WorldNode:
         status = "tick_limit"
         try:
             after = None if on_tick is None else (lambda: on_tick(self))
-            status = run_mission(w, self.step, limit, after)
+            status = run_mission(w, self.step, limit, after, stall_ticks=sim.scenario.stall_ticks)
         finally:
             self.stop(status)
             sim.close()

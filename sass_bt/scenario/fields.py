@@ -80,6 +80,12 @@ SCENARIO: dict[str, Field] = {
     "tick_limit": _num(
         5000, "ticks before the run is stopped", lo=1, hi=limits.MAX_TICKS, integer=True
     ),
+    "stall_ticks": _num(
+        600,
+        "end the run as 'stalled' after this many ticks in which nothing advances (0: never)",
+        hi=limits.MAX_TICKS,
+        integer=True,
+    ),
     "law": Field(str, "T+Low_E", "priority law of the negotiation", choices=tuple(LAWS)),
     "task_order": Field(str, None, "re-rank the tasks, e.g. '231' or [2, 3, 1]"),
     "tree": Field(str, "trees/sass.yaml", "tree file, relative to the scenario or the project"),

@@ -116,6 +116,8 @@ class Scenario:
     chargers: tuple[Charger, ...] = ()
     formation_gap: float = _F["world.formation_gap"].default
     """Free robot radii kept between seated neighbours: circles are widened to keep it."""
+    stall_ticks: int = _F["stall_ticks"].default
+    """A run in which nothing advances for this many ticks ends as ``stalled`` (0: never)."""
 
     @property
     def n_robots(self) -> int:
@@ -241,6 +243,7 @@ def build_scenario(
     name = str(top.get("name", Path(path).stem if path else "scenario"))
     seed_value = check_seed(seed) if seed is not None else r.field(top, (), "seed")
     tick_limit = r.field(top, (), "tick_limit")
+    stall_ticks = r.field(top, (), "stall_ticks")
     if law is not None:
         if law not in LAWS:
             raise ScenarioError(
@@ -342,6 +345,7 @@ def build_scenario(
         path=path,
         seed=seed_value,
         tick_limit=tick_limit,
+        stall_ticks=stall_ticks,
         law=law_value,
         tree=tree,
         planners=planner_map,

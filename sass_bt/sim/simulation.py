@@ -83,10 +83,17 @@ class RunResult:
 
 
 def run_mission(
-    world: Any, step: Callable[[], None], limit: int, after: Callable[[], Any] | None = None
+    world: Any,
+    step: Callable[[], None],
+    limit: int,
+    after: Callable[[], Any] | None = None,
+    *,
+    stall_ticks: int = 0,
 ) -> str:
-    """Step until the mission is done, every robot is dead or ``world.tick`` reaches
+    """Step until the mission is done, every robot is dead, nothing has advanced for
+    ``stall_ticks`` ticks (:class:`StallWatch`; 0: never) or ``world.tick`` reaches
     ``limit``; the run's status. ``after`` is called after every step."""
+    watch = StallWatch(world, stall_ticks) if stall_ticks > 0 else None
     while world.tick < limit:
         step()
         if after is not None:
@@ -95,7 +102,62 @@ def run_mission(
             return "completed"
         if not world.alive.any():
             return "all_dead"
+        if watch is not None and watch.stalled():
+            return "stalled"
     return "tick_limit"
+
+
+class StallWatch:
+    """Has the mission stopped advancing? A run that can no longer finish (a vertex no
+    robot can reach, robots that block each other for good) would otherwise spend every
+    tick up to ``tick_limit``.
+
+    A tick advances the mission when a live robot with a goal comes at least 1 px closer
+    to it than it has been since the goal was set, a task's formation timer runs, a task is
+    released or finished, a battery charges, or the goals change (a restart). While a task
+    waits for its release tick nothing is stalled.
+    """
+
+    NEAR = 1.0
+    """How much closer than ever before a robot must come to count as progress (px)."""
+
+    def __init__(self, world: Any, ticks: int) -> None:
+        self.world, self.ticks = world, ticks
+        self.best = np.full(world.n, np.inf)
+        self.goal = np.full((world.n, 2), np.nan)
+        self.books = self._books()
+        self.since = 0
+
+    def _books(self) -> tuple:
+        w = self.world
+        tasks = tuple((t.status, t.formed_ticks) for t in w.tasks.values())
+        return tasks, float(w.ledger.charged.sum())
+
+    def stalled(self) -> bool:
+        w = self.world
+        moved = False
+        changed = ~np.all((w.goal == self.goal) | (np.isnan(w.goal) & np.isnan(self.goal)), axis=1)
+        if changed.any():
+            self.goal[changed] = w.goal[changed]
+            self.best[changed] = np.inf
+            moved = True
+        gap = np.hypot(*(w.position - w.goal).T)
+        better = w.alive & ~np.isnan(gap) & (gap < self.best - self.NEAR)
+        if better.any():
+            self.best[better] = gap[better]
+            moved = True
+        books = self._books()
+        if books != self.books:
+            self.books, moved = books, True
+        waiting = any(
+            t.status.value == "pending"
+            and t.spec.release_tick is not None
+            and t.spec.release_after is None
+            and w.tick < t.spec.release_tick
+            for t in w.tasks.values()
+        )
+        self.since = 0 if moved or waiting else self.since + 1
+        return self.since >= self.ticks
 
 
 class Simulation:
@@ -519,7 +581,13 @@ class Simulation:
             bar = tqdm(total=limit, desc=self.scenario.name, unit="tick", leave=False)
         status = "tick_limit"
         try:
-            status = run_mission(w, self.step, limit, None if bar is None else bar.update)
+            status = run_mission(
+                w,
+                self.step,
+                limit,
+                None if bar is None else bar.update,
+                stall_ticks=self.scenario.stall_ticks,
+            )
         finally:
             if bar is not None:
                 bar.total = bar.n  # the bar ends where the mission did, not at tick_limit
