@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import py_trees
 import pytest
 from matplotlib.colors import to_rgba
 from PIL import Image
@@ -26,6 +27,7 @@ from sass_bt.errors import SassError
 from sass_bt.scenario.schema import load_scenario
 from sass_bt.sim import plot
 from sass_bt.sim.simulation import Simulation
+from sass_bt.trees.recorder import StatusRecorder
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -130,6 +132,44 @@ def test_the_png_shows_each_robot_where_it_ended_in_its_groups_colour(
         assert nearest == int(groups[k]), (k, pixel, palette)
     # and the background stays white where nothing is drawn: the figure's corner
     assert (image[2, 2] == 255).all()
+
+
+# --------------------------------------------------------------------------- tree statuses
+
+
+def test_a_recorded_run_records_after_each_tick_what_its_visitor_records() -> None:
+    scenario = load_scenario(ROOT / "scenarios/r5-t1.yaml")
+    fast = Simulation(scenario, record_tree=True)
+    assert not any(t.visitors for t in fast.behaviour_trees)  # no py_trees walk per tick
+    fast.run()
+    slow = Simulation(scenario)
+    by_visitor = StatusRecorder(slow.trees)
+    for k, tree in enumerate(slow.behaviour_trees):
+        tree.visitors.append(by_visitor.visitor(k + 1, clock=slow._clock))
+    slow.run()
+    assert fast.recorder is not None
+    recorded = fast.recorder.to_json()
+    assert recorded == by_visitor.to_json()
+    assert sum(len(r["changes"]) for r in recorded["robots"].values()) > 100
+    assert fast.trace.digest() == slow.trace.digest()
+
+
+def test_a_tree_with_a_visitor_of_its_own_still_records() -> None:
+    scenario = load_scenario(ROOT / "scenarios/r5-t1.yaml")
+    plain = Simulation(scenario, record_tree=True)
+    plain.run()
+    visited = Simulation(scenario, record_tree=True)
+    seen: list[str] = []
+
+    class Names(py_trees.visitors.VisitorBase):
+        def run(self, behaviour: py_trees.behaviour.Behaviour) -> None:
+            seen.append(behaviour.name)
+
+    visited.behaviour_trees[0].visitors.append(Names(full=True))
+    visited.run()
+    assert seen  # py_trees' own tick ran for that tree
+    assert plain.recorder is not None and visited.recorder is not None
+    assert visited.recorder.to_json() == plain.recorder.to_json()
 
 
 # --------------------------------------------------------------------------- YAML

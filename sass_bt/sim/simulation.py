@@ -34,7 +34,10 @@ from .world import TaskStatus, World
 
 class RobotTree(py_trees.trees.BehaviourTree):
     """One robot's tree. A tick without visitors ticks the root alone: py_trees' own
-    ``tick`` walks every node after the tick for full visitors even when there are none."""
+    ``tick`` walks every node after the tick for full visitors even when there are none.
+    ``after_tick`` callables (a status recorder's) run after every tick, without that walk."""
+
+    after_tick: tuple[Callable[[], None], ...] = ()
 
     def tick(
         self,
@@ -43,10 +46,14 @@ class RobotTree(py_trees.trees.BehaviourTree):
     ) -> None:
         if self.visitors or self.pre_tick_handlers or self.post_tick_handlers:
             super().tick(pre_tick_handler, post_tick_handler)
+            for after in self.after_tick:
+                after()
             return
         if pre_tick_handler is not None:
             pre_tick_handler(self)
         self.root.tick_once()
+        for after in self.after_tick:
+            after()
         if post_tick_handler is not None:
             post_tick_handler(self)
         self.count += 1
@@ -229,7 +236,7 @@ class Simulation:
 
             self.recorder = StatusRecorder(self.trees)
             for k, tree_ in enumerate(self.behaviour_trees):
-                tree_.visitors.append(self.recorder.visitor(k + 1, clock=self._clock))
+                tree_.after_tick = (self.recorder.after_tick(k + 1, clock=self._clock),)
         # Called with the simulation at the end of every tick (e.g. the replay's timeline).
         self.observers: list[Callable[[Simulation], None]] = []
         self._refresh_tasks()
