@@ -137,28 +137,32 @@ def test_the_png_shows_each_robot_where_it_ended_in_its_groups_colour(
 # --------------------------------------------------------------------------- tree statuses
 
 
-def test_a_recorded_run_records_after_each_tick_what_its_visitor_records() -> None:
-    scenario = load_scenario(ROOT / "scenarios/r5-t1.yaml")
-    fast = Simulation(scenario, record_tree=True)
-    assert not any(t.visitors for t in fast.behaviour_trees)  # no py_trees walk per tick
-    fast.run()
-    slow = Simulation(scenario)
+@pytest.fixture(scope="module")
+def recorded() -> Simulation:
+    """r5-t1 run with its tree statuses recorded, as ``sass run --out`` records them."""
+    sim = Simulation(load_scenario(ROOT / "scenarios/r5-t1.yaml"), record_tree=True)
+    assert not any(t.visitors for t in sim.behaviour_trees)  # no py_trees walk per tick
+    sim.run()
+    return sim
+
+
+def test_a_recorded_run_records_after_each_tick_what_its_visitor_records(
+    recorded: Simulation,
+) -> None:
+    slow = Simulation(recorded.scenario)
     by_visitor = StatusRecorder(slow.trees)
     for k, tree in enumerate(slow.behaviour_trees):
         tree.visitors.append(by_visitor.visitor(k + 1, clock=slow._clock))
     slow.run()
-    assert fast.recorder is not None
-    recorded = fast.recorder.to_json()
-    assert recorded == by_visitor.to_json()
-    assert sum(len(r["changes"]) for r in recorded["robots"].values()) > 100
-    assert fast.trace.digest() == slow.trace.digest()
+    assert recorded.recorder is not None
+    statuses = recorded.recorder.to_json()
+    assert statuses == by_visitor.to_json()
+    assert sum(len(r["changes"]) for r in statuses["robots"].values()) > 100
+    assert recorded.trace.digest() == slow.trace.digest()
 
 
-def test_a_tree_with_a_visitor_of_its_own_still_records() -> None:
-    scenario = load_scenario(ROOT / "scenarios/r5-t1.yaml")
-    plain = Simulation(scenario, record_tree=True)
-    plain.run()
-    visited = Simulation(scenario, record_tree=True)
+def test_a_tree_with_a_visitor_of_its_own_still_records(recorded: Simulation) -> None:
+    visited = Simulation(recorded.scenario, record_tree=True)
     seen: list[str] = []
 
     class Names(py_trees.visitors.VisitorBase):
@@ -168,8 +172,8 @@ def test_a_tree_with_a_visitor_of_its_own_still_records() -> None:
     visited.behaviour_trees[0].visitors.append(Names(full=True))
     visited.run()
     assert seen  # py_trees' own tick ran for that tree
-    assert plain.recorder is not None and visited.recorder is not None
-    assert visited.recorder.to_json() == plain.recorder.to_json()
+    assert recorded.recorder is not None and visited.recorder is not None
+    assert visited.recorder.to_json() == recorded.recorder.to_json()
 
 
 # --------------------------------------------------------------------------- YAML
