@@ -11,6 +11,9 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	@# Byte-compile the package once, so that no run pays for it (also where the environment
+	@# sets PYTHONDONTWRITEBYTECODE, which stops Python from writing what it compiles).
+	$(BIN)/python -m compileall -q sass_bt planners >/dev/null
 	touch $(STAMP)
 
 setup: $(STAMP)
