@@ -111,3 +111,24 @@ def test_rectangle_pairs_from_a_kd_tree_are_the_pairs_of_every_pair(
     want = negotiation.rectangle_pairs(pos, step, rad)
     monkeypatch.undo()
     assert got.tolist() == want.tolist()
+
+
+def test_a_run_keeps_its_fleet_out_of_full_collections_and_lets_it_go_after(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    import gc
+
+    seen: list[int] = []
+    original = Simulation.step
+
+    def step(self: Simulation) -> None:
+        seen.append(gc.get_freeze_count())
+        original(self)
+
+    monkeypatch.setattr(Simulation, "step", step)
+    sim = Simulation(load_scenario(ROOT / "scenarios" / "r5-t1.yaml"))
+    frozen_before = gc.get_freeze_count()
+    result = sim.run()
+    assert result.status == "completed"
+    assert min(seen) > frozen_before  # the fleet was frozen while it ran
+    assert gc.get_freeze_count() == 0  # and handed back to the collector at the end

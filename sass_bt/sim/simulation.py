@@ -9,6 +9,7 @@ timers; record the trace.
 from __future__ import annotations
 
 import dataclasses
+import gc
 import uuid
 from collections.abc import Callable, Hashable
 from pathlib import Path
@@ -587,6 +588,10 @@ class Simulation:
 
             bar = tqdm(total=limit, desc=self.scenario.name, unit="tick", leave=False)
         status = "tick_limit"
+        # The fleet lives for the whole run and its trees hold reference cycles, so every
+        # full pass of the collector walked all of it (0.55 s a pass at 1000 robots): keep
+        # what exists now out of those passes until the run ends.
+        gc.freeze()
         try:
             status = run_mission(
                 w,
@@ -596,6 +601,7 @@ class Simulation:
                 stall_ticks=self.scenario.stall_ticks,
             )
         finally:
+            gc.unfreeze()
             if bar is not None:
                 bar.total = bar.n  # the bar ends where the mission did, not at tick_limit
                 bar.refresh()
