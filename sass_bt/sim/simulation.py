@@ -158,7 +158,7 @@ class StallWatch:
         if books != self.books:
             self.books, moved = books, True
         waiting = any(
-            t.status.value == "pending"
+            t.status is TaskStatus.PENDING
             and t.spec.release_tick is not None
             and t.spec.release_after is None
             and w.tick < t.spec.release_tick

@@ -33,13 +33,6 @@ def _stats(values: np.ndarray) -> dict[str, float]:
     return {"max": float(values.max()), "min": float(values.min()), "mean": float(values.mean())}
 
 
-def _short_of_goal(w: Any) -> list[int]:
-    """Ids of the live robots that end the run with a goal they have not reached."""
-    gap = np.hypot(*(w.position - np.nan_to_num(w.goal)).T)
-    has_goal = ~np.isnan(w.goal[:, 0])
-    return (np.flatnonzero(w.alive & has_goal & (gap > 1e-6)) + 1).tolist()
-
-
 def summarise(sim: Run, status: str) -> dict[str, Any]:
     w = sim.world
     c = sim.metrics.counts
@@ -80,7 +73,7 @@ def summarise(sim: Run, status: str) -> dict[str, Any]:
         "planners": dict(sim.scenario.planners),
         "status": status,
         "ticks": int(w.tick),
-        "short_of_goal": _short_of_goal(w),
+        "short_of_goal": (np.flatnonzero(w.alive & w.short_of_goal()) + 1).tolist(),
         "stall_ticks": int(sim.scenario.stall_ticks),
         "tasks_completed": sum(1 for t in w.tasks.values() if t.status.value == "done"),
         "tasks_total": len(w.tasks),

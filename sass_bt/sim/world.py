@@ -174,6 +174,11 @@ class World:
 
     # ------------------------------------------------------------------ execution
 
+    def short_of_goal(self, tol: float = 1e-6) -> np.ndarray:
+        """Which robots have a goal they do not stand on (farther than ``tol``)."""
+        has_goal = ~np.isnan(self.goal[:, 0])
+        return has_goal & (np.linalg.norm(self.position - np.nan_to_num(self.goal), axis=1) > tol)
+
     def execute(self, commands: np.ndarray) -> np.ndarray:
         """Apply every robot's commanded step after the safety guard; charge move/idle.
 
@@ -192,8 +197,7 @@ class World:
         self.ledger.distance += dist
         moving = dist > 0
         has_goal = ~np.isnan(self.goal[:, 0])
-        gap = np.linalg.norm(self.position - np.nan_to_num(self.goal), axis=1)
-        off_goal = has_goal & (gap > 1e-6)
+        off_goal = self.short_of_goal()
         led = self.ledger
         for k in np.flatnonzero(self.alive).tolist():
             if moving[k]:

@@ -101,10 +101,10 @@ class StatusRecorder:
     def after_tick(self, robot: int, *, clock: Callable[[], int]) -> Callable[[], None]:
         """What :meth:`visitor` does after each tick of robot ``robot``'s tree, as a plain
         callable: a tree that calls it needs no py_trees visitor walk over every node."""
-        for rid, nodes, last in self._robots:
-            if rid == robot:
-                return functools.partial(self._record_now, rid, nodes, last, clock)
-        return _nothing  # a robot not recorded
+        entry = self._entry(robot)
+        if entry is None:
+            return _nothing  # a robot not recorded
+        return functools.partial(self._record_now, *entry, clock)
 
     def _record_now(
         self,
@@ -118,10 +118,19 @@ class StatusRecorder:
     def visitor(self, robot: int, *, clock: Callable[[], int]) -> py_trees.visitors.VisitorBase:
         """A visitor for robot ``robot``'s :class:`py_trees.trees.BehaviourTree`: after each
         tick of it, record what changed, stamped ``clock()`` (the simulation tick)."""
-        for rid, nodes, last in self._robots:
-            if rid == robot:
-                return _Visitor(self, rid, nodes, last, clock)
-        return py_trees.visitors.VisitorBase()  # a robot not recorded: nothing to do
+        entry = self._entry(robot)
+        if entry is None:
+            return py_trees.visitors.VisitorBase()  # a robot not recorded: nothing to do
+        return _Visitor(self, *entry, clock)
+
+    def _entry(
+        self, robot: int
+    ) -> tuple[int, list[py_trees.behaviour.Behaviour], list[int]] | None:
+        """Robot ``robot``'s id, recorded nodes and their last statuses; None if not recorded."""
+        for entry in self._robots:
+            if entry[0] == robot:
+                return entry
+        return None
 
     def to_json(self) -> dict[str, Any]:
         return {
