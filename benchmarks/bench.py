@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import resource
 import subprocess
 import sys
@@ -404,8 +405,15 @@ def render_benchmark() -> dict | None:
 
 
 def _child(args: list[str]) -> dict:
+    # One BLAS thread, as the ``sass`` command asks for (sass_bt/cli/__init__.py).
+    env = {"OPENBLAS_NUM_THREADS": "1", **os.environ}
     out = subprocess.run(
-        [sys.executable, __file__, *args], capture_output=True, text=True, cwd=ROOT, check=False
+        [sys.executable, __file__, *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        check=False,
+        env=env,
     )
     if out.returncode != 0:
         raise RuntimeError(out.stderr[-2000:])
