@@ -602,6 +602,8 @@ _SORT_MEMO = 64
 
 def _straight_is_free(mine: tuple, others: tuple, obstacles: tuple) -> bool:
     """True if the straight step keeps clear of every static disc and every nearby move."""
+    if not obstacles and not others:
+        return True  # nothing to keep clear of (what the check itself answers)
     me: RobotInfo = mine[0]
     return geometry.step_is_clear(
         mine[1],

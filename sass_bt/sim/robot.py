@@ -60,6 +60,10 @@ class RobotInterface:
         self.wants_round = False
         self.asleep = False
         self.slept_epoch = -1
+        # A robot's disc and step are its own for the whole run: read once, not per call.
+        self._radius = float(sim.world.radius[index])
+        self._step = float(sim.world.step_length[index])
+        self._routing_round = sim.scenario.negotiation.routing_round
 
     # -------------------------------------------------------------- perception
 
@@ -87,11 +91,11 @@ class RobotInterface:
 
     @property
     def step_length(self) -> float:
-        return float(self._sim.world.step_length[self.index])
+        return self._step
 
     @property
     def radius(self) -> float:
-        return float(self._sim.world.radius[self.index])
+        return self._radius
 
     @property
     def capabilities(self) -> frozenset[str]:
@@ -137,7 +141,7 @@ class RobotInterface:
     @property
     def routing_round(self) -> str:
         """``broadcast`` (the authors' routing round) or ``local`` (proposals within reach)."""
-        return self._sim.scenario.negotiation.routing_round
+        return self._routing_round
 
     def priority_keys(self) -> list[SortKey]:
         sc = self._sim.scenario

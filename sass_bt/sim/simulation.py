@@ -217,6 +217,8 @@ class Simulation:
         self._static_memo: dict[tuple[Any, float, int], tuple[tuple[float, float, float], ...]] = {}
         """Answers of :meth:`static_near` while positions, routing marks and deaths hold."""
         self._memo_state: tuple[bytes, bytes] = (b"", b"")
+        self._static: list[bool] = []
+        """Per robot: a static disc (not routing, or dead) under ``_memo_state``."""
         self._at_position: dict[tuple[float, ...], int] = {}
         self._discs: list[tuple[float, float, float]] = []
         self.plan_of: dict[int, int] = {}
@@ -310,28 +312,35 @@ class Simulation:
         per tick for the whole fleet (one k-d query); a point that is a robot's position
         reads its row, any other point is queried alone.
         """
-        rows = self._near_rows(reach)
-        if exclude >= 0 and self.routing[exclude] and self.world.alive[exclude]:
+        w = self.world
+        if self._near_tick != w.tick:
+            self._refresh_near()
+        rows = self._near.get(reach)
+        if rows is None:
+            rows = self._near_rows(reach)
+        routing = self.routing
+        if exclude >= 0 and routing[exclude] and w.alive[exclude]:
             exclude = -1  # a routing robot is no static disc: excluding it changes nothing
-        state = (self.routing.tobytes(), self.world.alive.tobytes())
+        state = (routing.tobytes(), w.alive.tobytes())
         if state != self._memo_state:  # a mark or a death since: the answers may differ
             self._memo_state = state
             self._static_memo.clear()
+            self._static = (~routing | ~w.alive).tolist()
         memo_key = (points, reach, exclude)
         hit = self._static_memo.get(memo_key)
         if hit is not None:
             return hit
-        at = self._at_position
-        found: set[int] = set()
-        for point in points:
-            k = at.get(tuple(point))
-            found.update(
-                rows[k] if k is not None else self._kdtree_now().query_ball_point(point, reach)
-            )
-        routing, alive, discs = self.routing, self.world.alive, self._discs
-        near = tuple(
-            discs[j] for j in sorted(found) if j != exclude and (not routing[j] or not alive[j])
-        )
+        at, static, discs = self._at_position, self._static, self._discs
+        if len(points) == 1 and (k := at.get(tuple(points[0]))) is not None:
+            near = tuple(discs[j] for j in rows[k] if static[j] and j != exclude)  # sorted rows
+        else:
+            found: set[int] = set()
+            for point in points:
+                k = at.get(tuple(point))
+                found.update(
+                    rows[k] if k is not None else self._kdtree_now().query_ball_point(point, reach)
+                )
+            near = tuple(discs[j] for j in sorted(found) if static[j] and j != exclude)
         self._static_memo[memo_key] = near
         return near
 
