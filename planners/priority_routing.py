@@ -296,56 +296,71 @@ class PriorityRouting:
         since waiting would not clear it. It takes the first of these that is free, or waits.
         It claims the first that only agents behind it, which can still make way, keep from
         being free: they will keep out of it or leave it (priority inheritance down the queue).
+
+        Options are tested one at a time in that order, on Python floats, until the first
+        free one: most agents take their first candidate, and numpy's cost per call would be
+        most of a whole-matrix test of a few dozen discs.
         """
         if len(candidates) == 0:
             return None, None
+        px, py = float(position[0]), float(position[1])
         if not self.make_way:
-            hits = np.flatnonzero(discs.free(row, position, radius, candidates, self.clearance))
-            return (candidates[hits[0]] if len(hits) else None), None
-        if claims:
-            margin_now = float(self._claim_margin(position[None, :], radius, claims)[0])
-        else:
-            margin_now = math.inf
+            sweep = discs.sweep(row, position, radius, candidates, self.clearance)
+            for i, (ox, oy) in enumerate(candidates.tolist()):
+                if sweep.check(ox, oy)[1]:
+                    return candidates[i], None
+            return None, None
+        # The claims as Python floats: origin, motion and the distance a disc keeps from it.
+        r = float(radius)
+        held = [
+            (float(o[0]), float(o[1]), float(m[0]), float(m[1]), (cr + r) + self.clearance)
+            for o, m, cr in claims
+        ]
+        margin_now = _claim_margin(px, py, held) if held else math.inf
         blocking = margin_now < 0.0
-        escapes = _escapes(position, target, step) if blocking else np.empty((0, 2))
-        options = np.concatenate((candidates, escapes))
-        margin = (
-            self._claim_margin(position + options, radius, claims)
-            if claims
-            else np.full(len(options), math.inf)
-        )
-        outside = np.flatnonzero(margin >= 0.0)
-        order = [outside]
         if blocking:
-            away = np.flatnonzero((margin < 0.0) & (margin > margin_now + 1e-9))
-            order.append(away[np.argsort(-margin[away], kind="stable")])
-        preferred = np.concatenate(order)
-        free, free_ahead = discs.free_both(row, position, radius, options, self.clearance)
-        best = preferred[free_ahead[preferred]]
-        claim = options[best[0]] if len(best) and not free[best[0]] else None
-        if blocking:
-            preferred = np.concatenate((preferred, np.flatnonzero(margin[: len(candidates)] < 0)))
-        hits = preferred[free[preferred]]
-        return (options[hits[0]] if len(hits) else None), claim
-
-    def _claim_margin(
-        self,
-        ends: np.ndarray,
-        radius: float,
-        claims: list[tuple[np.ndarray, np.ndarray, float]],
-    ) -> np.ndarray:
-        """How far a disc resting at each of ``ends`` keeps out of the claimed steps (< 0: in)."""
-        origin = np.array([c[0] for c in claims])
-        motion = np.array([c[1] for c in claims])
-        needed = np.array([c[2] for c in claims]) + radius + self.clearance
-        gap = geometry.min_distance_during_motion(
-            origin[None, :, :], motion[None, :, :], ends[:, None, :], np.zeros(2)
-        )
-        return np.min(np.asarray(gap) - needed[None, :], axis=1)
+            options = np.concatenate((candidates, _escapes(position, target, step)))
+        else:
+            options = candidates
+        moves = options.tolist()
+        sweep = discs.sweep(row, position, radius, options, self.clearance)
+        claim: np.ndarray | None = None
+        claimed = False
+        if not blocking:
+            # The candidates in order, those in a claim left out; the first free of the
+            # agents ahead is claimed unless it is free of everyone, and a free one is free
+            # of the agents ahead too, so it is found by then.
+            for i, (ox, oy) in enumerate(moves):
+                if held and _claim_margin(px + ox, py + oy, held) < 0.0:
+                    continue
+                ahead, everyone = sweep.check(ox, oy)
+                if everyone:
+                    return options[i], claim
+                if ahead and not claimed:
+                    claimed, claim = True, options[i]
+            return None, claim
+        margin = _claim_margins(position + options, radius, claims, self.clearance)
+        preferred = np.flatnonzero(margin >= 0.0).tolist()
+        away = np.flatnonzero((margin < 0.0) & (margin > margin_now + 1e-9))
+        preferred += away[np.argsort(-margin[away], kind="stable")].tolist()
+        for i in preferred:
+            ahead, everyone = sweep.check(*moves[i])
+            if everyone:
+                return options[i], claim
+            if ahead and not claimed:
+                claimed, claim = True, options[i]
+        # Still standing in a claim: any candidate, since waiting would not clear it.
+        for i in np.flatnonzero(margin[: len(candidates)] < 0.0).tolist():
+            if sweep.check(*moves[i])[1]:
+                return options[i], claim
+        return None, claim
 
 
 # --------------------------------------------------------------------------- helpers
 
+
+_Row = tuple[float, float, float, float, float]
+"""Five Python floats: one disc of a swept test, or one claim."""
 
 _MEMO_KEPT = 1 << 14
 """Entries a planner's memo of candidates or of targets keeps before it starts afresh."""
@@ -359,29 +374,20 @@ class _Discs:
         self.yielding = np.zeros(len(pos), dtype=bool)
         """Rows of the agents behind, not at their goal: they may still make way."""
 
-    def free(
-        self,
-        row: int,
-        position: np.ndarray,
-        radius: float,
-        options: np.ndarray,
-        clearance: float,
-        *,
-        ahead_only: bool = False,
-    ) -> np.ndarray:
-        """For each motion in ``options`` of the disc in ``row``: does it keep clear?
-
-        ``ahead_only`` ignores the agents that may still make way.
-        """
+    def sweep(
+        self, row: int, position: np.ndarray, radius: float, options: np.ndarray, clearance: float
+    ) -> _Sweep:
+        """The swept-disc test of the motions in ``options`` of the disc in ``row``."""
         near = self._near(row, position, radius, options, clearance)
-        if ahead_only:
-            near &= ~self.yielding
-        if not near.any():
-            return np.ones(len(options), dtype=bool)
-        clear = shared.swept_clear(
-            position, radius, options, self.pos[near], self.step[near], self.rad[near], clearance
+        return _Sweep(
+            position,
+            radius,
+            self.pos[near],
+            self.step[near],
+            self.rad[near],
+            self.yielding[near],
+            clearance,
         )
-        return np.all(clear, axis=1)
 
     def _near(
         self, row: int, position: np.ndarray, radius: float, options: np.ndarray, clearance: float
@@ -397,19 +403,94 @@ class _Discs:
         near[row] = False
         return near
 
-    def free_both(
-        self, row: int, position: np.ndarray, radius: float, options: np.ndarray, clearance: float
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """``free`` and ``free(..., ahead_only=True)`` from one swept-distance computation."""
-        near = self._near(row, position, radius, options, clearance)
-        if not near.any():
-            every = np.ones(len(options), dtype=bool)
-            return every, every.copy()
-        clear = shared.swept_clear(
-            position, radius, options, self.pos[near], self.step[near], self.rad[near], clearance
-        )
-        ahead = ~self.yielding[near]
-        return np.all(clear, axis=1), np.all(clear[:, ahead], axis=1)
+
+class _Sweep:
+    """:func:`~planners._routing_shared.swept_clear` of one disc against a few others, one
+    motion at a time, on Python floats: the same IEEE operations in the same order, so it
+    answers as the numpy test does to the bit."""
+
+    def __init__(
+        self,
+        position: np.ndarray,
+        radius: float,
+        other_pos: np.ndarray,
+        other_step: np.ndarray,
+        other_rad: np.ndarray,
+        yielding: np.ndarray,
+        clearance: float,
+    ) -> None:
+        px, py, r = float(position[0]), float(position[1]), float(radius)
+        self.ahead: list[_Row] = []
+        """Discs that will move as planned or hold still: obstacles, outsiders, agents ahead."""
+        self.behind: list[_Row] = []
+        """Agents behind, which may still make way."""
+        for (qx, qy), (ex, ey), q, behind in zip(
+            other_pos.tolist(),
+            other_step.tolist(),
+            other_rad.tolist(),
+            yielding.tolist(),
+            strict=True,
+        ):
+            rx, ry = px - qx, py - qy
+            needed = q + r + clearance
+            now = math.sqrt(rx * rx + ry * ry)  # how far apart they stand
+            (self.behind if behind else self.ahead).append(
+                (rx, ry, ex, ey, needed if needed <= now else now)
+            )
+
+    def check(self, dx: float, dy: float) -> tuple[bool, bool]:
+        """Whether the motion ``(dx, dy)`` keeps clear of the discs that will not make way,
+        and whether it keeps clear of every disc."""
+        if not _clear_of(self.ahead, dx, dy):
+            return False, False
+        return True, _clear_of(self.behind, dx, dy)
+
+
+def _clear_of(others: list[_Row], dx: float, dy: float) -> bool:
+    """``min_distance_during_motion(position, (dx, dy), q, e) >= threshold`` for every row
+    ``(rx, ry, ex, ey, threshold)``, with ``(rx, ry) = position − q``."""
+    for rx, ry, ex, ey, threshold in others:
+        vx, vy = dx - ex, dy - ey
+        speed2 = vx * vx + vy * vy
+        t = -(rx * vx + ry * vy) / speed2 if speed2 > 0.0 else 0.0
+        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        cx, cy = rx + t * vx, ry + t * vy
+        if not math.sqrt(cx * cx + cy * cy) >= threshold:
+            return False
+    return True
+
+
+def _claim_margins(
+    ends: np.ndarray,
+    radius: float,
+    claims: list[tuple[np.ndarray, np.ndarray, float]],
+    clearance: float,
+) -> np.ndarray:
+    """How far a disc resting at each of ``ends`` keeps out of the claimed steps (< 0: in)."""
+    origin = np.array([c[0] for c in claims])
+    motion = np.array([c[1] for c in claims])
+    needed = np.array([c[2] for c in claims]) + radius + clearance
+    gap = geometry.min_distance_during_motion(
+        origin[None, :, :], motion[None, :, :], ends[:, None, :], np.zeros(2)
+    )
+    return np.min(np.asarray(gap) - needed[None, :], axis=1)
+
+
+def _claim_margin(x: float, y: float, held: list[_Row]) -> float:
+    """:func:`_claim_margins` of one point, on Python floats (the same operations in the same
+    order), for claims ``(origin x, origin y, motion x, motion y, distance to keep)``."""
+    margin = math.inf
+    for ox, oy, mx, my, needed in held:
+        rx, ry = ox - x, oy - y
+        vx, vy = mx - 0.0, my - 0.0
+        speed2 = vx * vx + vy * vy
+        t = -(rx * vx + ry * vy) / speed2 if speed2 > 0.0 else 0.0
+        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        cx, cy = rx + t * vx, ry + t * vy
+        gap = math.sqrt(cx * cx + cy * cy) - needed
+        if gap < margin:
+            margin = gap
+    return margin
 
 
 def _rotate(unit: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:

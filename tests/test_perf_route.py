@@ -1,0 +1,129 @@
+"""The routing planners' fast paths plan exactly as the whole-matrix numpy code they replace."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from planners import _routing_shared as shared
+from planners import priority_routing
+from planners.priority_routing import PriorityRouting
+from sass_bt import geometry
+from sass_bt.planning.api import RouteAgent, RoutingRequest
+
+
+class _WholeMatrix(PriorityRouting):
+    """:class:`PriorityRouting` choosing as first written: every option against every disc
+    near it in one numpy test, the claims' margins of every option at once."""
+
+    def _choose(self, row, position, radius, step, target, candidates, discs, claims):  # type: ignore[no-untyped-def]
+        if len(candidates) == 0:
+            return None, None
+        if not self.make_way:
+            free, _ = _free_both(discs, row, position, radius, candidates, self.clearance)
+            hits = np.flatnonzero(free)
+            return (candidates[hits[0]] if len(hits) else None), None
+        if claims:
+            ends = position[None, :]
+            margin_now = float(_margins(ends, radius, claims, self.clearance)[0])
+        else:
+            margin_now = math.inf
+        blocking = margin_now < 0.0
+        escapes = (
+            priority_routing._escapes(position, target, step) if blocking else np.empty((0, 2))
+        )
+        options = np.concatenate((candidates, escapes))
+        margin = (
+            _margins(position + options, radius, claims, self.clearance)
+            if claims
+            else np.full(len(options), math.inf)
+        )
+        order = [np.flatnonzero(margin >= 0.0)]
+        if blocking:
+            away = np.flatnonzero((margin < 0.0) & (margin > margin_now + 1e-9))
+            order.append(away[np.argsort(-margin[away], kind="stable")])
+        preferred = np.concatenate(order)
+        free, free_ahead = _free_both(discs, row, position, radius, options, self.clearance)
+        best = preferred[free_ahead[preferred]]
+        claim = options[best[0]] if len(best) and not free[best[0]] else None
+        if blocking:
+            preferred = np.concatenate((preferred, np.flatnonzero(margin[: len(candidates)] < 0)))
+        hits = preferred[free[preferred]]
+        return (options[hits[0]] if len(hits) else None), claim
+
+
+def _margins(ends, radius, claims, clearance):  # type: ignore[no-untyped-def]
+    origin = np.array([c[0] for c in claims])
+    motion = np.array([c[1] for c in claims])
+    needed = np.array([c[2] for c in claims]) + radius + clearance
+    gap = geometry.min_distance_during_motion(
+        origin[None, :, :], motion[None, :, :], ends[:, None, :], np.zeros(2)
+    )
+    return np.min(np.asarray(gap) - needed[None, :], axis=1)
+
+
+def _free_both(discs, row, position, radius, options, clearance):  # type: ignore[no-untyped-def]
+    reach = float(np.hypot(*options.T).max())
+    gap = discs.pos - position
+    moves = np.hypot(*discs.step.T)
+    near = np.hypot(*gap.T) <= (discs.rad + radius + reach + moves + clearance) * 1.001 + 1e-6
+    near[row] = False
+    if not near.any():
+        every = np.ones(len(options), dtype=bool)
+        return every, every.copy()
+    clear = shared.swept_clear(
+        position, radius, options, discs.pos[near], discs.step[near], discs.rad[near], clearance
+    )
+    ahead = ~discs.yielding[near]
+    return np.all(clear, axis=1), np.all(clear[:, ahead], axis=1)
+
+
+def _crowd(seed: int) -> RoutingRequest:
+    """A tight crowd whose goals lie across it (robots must pass, claim and make way),
+    with standing obstacles and committed moves of outsiders."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 12))
+    discs: list[tuple[float, float, float]] = []
+    while len(discs) < n + 6:
+        x, y = rng.uniform(0.0, 90.0, 2)
+        r = float(rng.choice([5.0, 8.0, 10.0]))
+        if all(math.hypot(x - a, y - b) >= r + c + 0.5 for a, b, c in discs):
+            discs.append((float(x), float(y), r))
+    agents = tuple(
+        RouteAgent(
+            id=k,
+            position=(x, y),
+            goal=(90.0 - x, 90.0 - y) if rng.random() < 0.9 else (x, y),
+            radius=r,
+            step=float(rng.choice([3.0, 10.0])),
+        )
+        for k, (x, y, r) in enumerate(discs[:n])
+    )
+    obstacles = tuple(discs[n : n + 3])
+    moving = tuple(
+        (x, y, float(rng.normal() * 4), float(rng.normal() * 4), r) for x, y, r in discs[n + 3 :]
+    )
+    return RoutingRequest(agents=agents, obstacles=obstacles, moving=moving)
+
+
+@pytest.mark.parametrize(
+    "params",
+    [{}, {"make_way": False}, {"allow_detours": False}, {"geodesic": False}],
+    ids=["default", "no-make-way", "no-detours", "no-geodesic"],
+)
+def test_priority_routing_plans_as_the_whole_matrix_test(params: dict) -> None:
+    fast, slow = PriorityRouting(**params), _WholeMatrix(**params)
+    rng = np.random.default_rng(0)
+    moved = waited = 0
+    for seed in range(300):
+        request = _crowd(seed)
+        want = slow.plan(request, rng=rng)
+        got = fast.plan(request, rng=rng)
+        # Equal to the bit, -0.0 and 0.0 told apart.
+        assert repr(got) == repr(want), seed
+        steps = getattr(want, "steps", ())
+        moved += sum(1 for s in steps if s != (0.0, 0.0))
+        waited += getattr(want, "waits", 0)
+    assert moved > 100 and waited > 20  # both outcomes were exercised
