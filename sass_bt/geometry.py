@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse import coo_matrix
+from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 from scipy.spatial import cKDTree
 
@@ -504,31 +504,28 @@ def _free_cells(xs: FloatArray, ys: FloatArray, c: FloatArray, r: FloatArray) ->
     return free
 
 
-def _grid_graph(free: NDArray[np.bool_], h: float) -> object:
-    """The 8-connected graph of the free grid nodes, edges weighted by their length."""
+def _grid_graph(free: NDArray[np.bool_], h: float) -> csr_matrix:
+    """The 8-connected graph of the free grid nodes, edges weighted by their length.
+
+    Each edge is stored once, at its lower node, as the CSR matrix that a COO matrix of the
+    same edges gives after ``tocsr()`` (indices sorted within each row): built directly,
+    because a node's forward neighbours (right, down-left, down, down-right) already come
+    in ascending index order, which spares the conversion and the sort of every field.
+    """
     ny, nx = free.shape
-    index = np.arange(nx * ny).reshape(ny, nx)
-    rows: list[IntArray] = []
-    cols: list[IntArray] = []
-    weights: list[FloatArray] = []
-    for (sy, sx), w in (
-        ((0, 1), h),
-        ((1, 0), h),
-        ((1, 1), h * np.sqrt(2)),
-        ((1, -1), h * np.sqrt(2)),
-    ):
-        ya, yb = slice(0, ny - sy), slice(sy, ny)
-        xa, xb = (
-            (slice(0, nx - sx), slice(sx, nx)) if sx >= 0 else (slice(-sx, nx), slice(0, nx + sx))
-        )
-        both = free[ya, xa] & free[yb, xb]
-        rows.append(index[ya, xa][both])
-        cols.append(index[yb, xb][both])
-        weights.append(np.full(int(both.sum()), w))
-    return coo_matrix(
-        (np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
-        shape=(nx * ny, nx * ny),
-    ).tocsr()
+    n = nx * ny
+    edge = np.zeros((ny, nx, 4), dtype=bool)
+    edge[:, :-1, 0] = free[:, :-1] & free[:, 1:]
+    edge[:-1, 1:, 1] = free[:-1, 1:] & free[1:, :-1]
+    edge[:-1, :, 2] = free[:-1, :] & free[1:, :]
+    edge[:-1, :-1, 3] = free[:-1, :-1] & free[1:, 1:]
+    flat = edge.reshape(n, 4)
+    indptr = np.zeros(n + 1, dtype=np.int32)
+    np.cumsum(np.count_nonzero(flat, axis=1), out=indptr[1:])
+    rows, kinds = np.nonzero(flat)
+    step = np.array([1, nx - 1, nx, nx + 1], dtype=np.int32)
+    length = np.array([h, h * np.sqrt(2), h, h * np.sqrt(2)])
+    return csr_matrix((length[kinds], rows.astype(np.int32) + step[kinds], indptr), shape=(n, n))
 
 
 def _follow(
