@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+from typing import Any
 
 import numpy as np
 
@@ -153,6 +154,17 @@ class World:
             self.kill(k)
         return paid
 
+    def _spend_all(self, idx: np.ndarray, amount: Any, book: np.ndarray) -> None:
+        """:meth:`_spend` for live robots ``idx`` (distinct), ``amount`` each or one for all."""
+        if len(idx) == 0:
+            return
+        paid = np.minimum(amount, self.battery[idx])
+        self.battery[idx] -= paid
+        book[idx] += paid
+        for k in idx[self.battery[idx] <= 0.0].tolist():
+            self.battery[k] = 0.0
+            self.kill(k)
+
     def charge_comm(self, idx: np.ndarray, rounds: np.ndarray) -> None:
         """Charge communication rounds to robots ``idx`` (0.01 % a round by default)."""
         cost = self.costs.comm_round
@@ -198,17 +210,19 @@ class World:
         moving = dist > 0
         has_goal = ~np.isnan(self.goal[:, 0])
         off_goal = self.short_of_goal()
-        led = self.ledger
-        for k in np.flatnonzero(self.alive).tolist():
-            if moving[k]:
-                self._spend(k, self.costs.move * dist[k] / self.step_length[k], led.move)
-            elif off_goal[k]:
-                led.held_ticks[k] += 1
-                self._spend(k, self.costs.idle, led.held)
-            elif has_goal[k] or self.seated[k]:
-                self._spend(k, self.costs.performing, led.performing)
-            else:
-                self._spend(k, self.costs.idle, led.idle)
+        led, costs = self.ledger, self.costs
+        # Each live robot pays for exactly one of these this tick (what _spend does for one
+        # robot, for all of a kind at once: the same IEEE operations element by element).
+        still = self.alive & ~moving
+        held_now = still & off_goal
+        waiting = still & ~off_goal
+        busy = has_goal | self.seated
+        mover = np.flatnonzero(self.alive & moving)
+        self._spend_all(mover, costs.move * dist[mover] / self.step_length[mover], led.move)
+        led.held_ticks[held_now] += 1
+        self._spend_all(np.flatnonzero(held_now), costs.idle, led.held)
+        self._spend_all(np.flatnonzero(waiting & busy), costs.performing, led.performing)
+        self._spend_all(np.flatnonzero(waiting & ~busy), costs.idle, led.idle)
         for k in np.flatnonzero(self.charging & self.alive & ~moving).tolist():
             gain = min(self.costs.charge_rate, 100.0 - self.battery[k])
             self.battery[k] += gain
