@@ -168,11 +168,18 @@ class World:
     def charge_comm(self, idx: np.ndarray, rounds: np.ndarray) -> None:
         """Charge communication rounds to robots ``idx`` (0.01 % a round by default)."""
         cost = self.costs.comm_round
-        for k, r in zip(idx.tolist(), rounds.tolist(), strict=True):
-            if r <= 0 or not self.alive[k]:
-                continue
-            self.ledger.comm_rounds[k] += r
-            self._spend(k, cost * r, self.ledger.comm)
+        idx, rounds = np.asarray(idx), np.asarray(rounds)
+        if len(np.unique(idx)) < len(idx):  # a robot twice: it pays in turn
+            for k, r in zip(idx.tolist(), rounds.tolist(), strict=True):
+                if r <= 0 or not self.alive[k]:
+                    continue
+                self.ledger.comm_rounds[k] += r
+                self._spend(k, cost * r, self.ledger.comm)
+            return
+        pay = (rounds > 0) & self.alive[idx]
+        idx, rounds = idx[pay], rounds[pay]
+        self.ledger.comm_rounds[idx] += rounds
+        self._spend_all(idx, cost * rounds.astype(float), self.ledger.comm)
 
     def kill(self, k: int) -> None:
         self.alive[k] = False
