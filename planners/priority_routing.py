@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
+from collections.abc import Iterable
 from typing import Any, ClassVar
 
 import numpy as np
@@ -145,6 +146,9 @@ class PriorityRouting:
                 (np.zeros((len(obstacles), 2)), moving[:, 2:4], np.zeros_like(pos))
             ),
             rad=np.concatenate((obstacles[:, 2], moving[:, 4], rad)),
+            reach=np.concatenate((np.zeros(len(obstacles)), np.hypot(*moving[:, 2:4].T), reach)),
+            offset=offset,
+            clearance=self.clearance,
         )
         # What holds still for sure this tick: the obstacles and the agents at their goal.
         arrived = np.hypot(*(goal - pos).T) < _AT_GOAL
@@ -163,7 +167,7 @@ class PriorityRouting:
             candidates = self._known_candidates(pos[k], target, goal[k], float(reach[k]))
             discs.yielding[offset + k] = False
             chosen, claim = self._choose(
-                offset + k, pos[k], rad[k], reach[k], target, candidates, discs, claims
+                k, pos[k], rad[k], reach[k], target, candidates, discs, claims
             )
             if claim is not None:
                 # Right of way: whoever is behind keeps out of this step, or leaves it.
@@ -227,12 +231,14 @@ class PriorityRouting:
             memo[key] = hit
         return hit
 
-    def _turns(self) -> tuple[np.ndarray, np.ndarray]:
-        """Cosines and sines of the detour angles (computed once per planner)."""
+    def _turns(self) -> list[tuple[float, float]]:
+        """Cosine and sine of each detour angle (computed once per planner)."""
         turns = self.__dict__.get("_turn_cache")
         if turns is None:
             theta = np.radians(np.asarray(self.detour_angles))
-            turns = self.__dict__["_turn_cache"] = (np.cos(theta), np.sin(theta))
+            turns = self.__dict__["_turn_cache"] = list(
+                zip(np.cos(theta).tolist(), np.sin(theta).tolist(), strict=True)
+            )
         return turns
 
     def _known_candidates(
@@ -256,30 +262,43 @@ class PriorityRouting:
         the goal goes first; on a tie (always, when the target is the goal) the right-hand
         turn does, a fixed convention that makes a robot circle an obstacle one way round.
         """
-        delta = target - position
-        distance = math.hypot(float(delta[0]), float(delta[1]))
+        # On Python floats, the same operations in the same order as the rotation of the unit
+        # vector in numpy; the end distances, compared to the bit, come from numpy's hypot
+        # (C's, element by element), in one call.
+        px, py = float(position[0]), float(position[1])
+        dx, dy = float(target[0]) - px, float(target[1]) - py
+        distance = math.hypot(dx, dy)
         if step <= 0.0 or distance < _AT_GOAL:
             return np.empty((0, 2))
-        unit = delta / distance
-        straight = unit * min(step, distance)
+        ux, uy = dx / distance, dy / distance
+        length = min(step, distance)
+        straight = (ux * length, uy * length)
         if not self.allow_detours or not self.detour_angles:
-            return straight[None, :]
+            return np.array([straight])
         slack = step if self.detour_slack is None else self.detour_slack
-        cos, sin = self._turns()
+        gx, gy = float(goal[0]) - px, float(goal[1]) - py
         # Positive rotation is clockwise on a y-down screen: a right-hand turn.
-        right = step * _rotate(unit, cos, sin)
-        left = step * _rotate(unit, cos, -sin)
-        to_goal = goal - position
-        left_first = np.hypot(*(to_goal - left).T) < np.hypot(*(to_goal - right).T) - _TIE
-        first = np.where(left_first[:, None], left, right)
-        second = np.where(left_first[:, None], right, left)
-        detours = np.stack((first, second), axis=1).reshape(-1, 2)
-        keep = np.hypot(*(delta - detours).T) <= distance + slack
-        return np.concatenate((straight[None, :], detours[keep]))
+        right = [(step * (ux * c - uy * s), step * (ux * s + uy * c)) for c, s in self._turns()]
+        left = [(step * (ux * c - uy * -s), step * (ux * -s + uy * c)) for c, s in self._turns()]
+        turned = left + right
+        xs = [gx - x for x, _ in turned] + [dx - x for x, _ in turned]
+        ys = [gy - y for _, y in turned] + [dy - y for _, y in turned]
+        gap = np.hypot(np.array(xs), np.array(ys)).tolist()
+        n = len(right)
+        to_goal_left, to_goal_right = gap[:n], gap[n : 2 * n]
+        to_target_left, to_target_right = gap[2 * n : 3 * n], gap[3 * n :]
+        limit = distance + slack
+        out = [straight]
+        for i in range(n):
+            sides = [(left[i], to_target_left[i]), (right[i], to_target_right[i])]
+            if not to_goal_left[i] < to_goal_right[i] - _TIE:
+                sides.reverse()
+            out.extend(move for move, end in sides if end <= limit)
+        return np.array(out)
 
     def _choose(
         self,
-        row: int,
+        agent: int,
         position: np.ndarray,
         radius: float,
         step: float,
@@ -305,7 +324,7 @@ class PriorityRouting:
             return None, None
         px, py = float(position[0]), float(position[1])
         if not self.make_way:
-            sweep = discs.sweep(row, position, radius, candidates, self.clearance)
+            sweep = discs.sweep(agent)
             for i, (ox, oy) in enumerate(candidates.tolist()):
                 if sweep.check(ox, oy)[1]:
                     return candidates[i], None
@@ -323,7 +342,7 @@ class PriorityRouting:
         else:
             options = candidates
         moves = options.tolist()
-        sweep = discs.sweep(row, position, radius, options, self.clearance)
+        sweep = discs.sweep(agent)
         claim: np.ndarray | None = None
         claimed = False
         if not blocking:
@@ -367,41 +386,55 @@ _MEMO_KEPT = 1 << 14
 
 
 class _Discs:
-    """Every disc the agents of one request must keep clear of, with its motion this tick."""
+    """Every disc the agents of one request must keep clear of, with its motion this tick.
 
-    def __init__(self, *, pos: np.ndarray, step: np.ndarray, rad: np.ndarray) -> None:
-        self.pos, self.step, self.rad = pos, step, rad
+    What each agent's swept test needs of each disc that does not depend on the motions is
+    computed once for the whole request: the offset between them, the distance they must
+    keep, and whether any step of the agent could come near the disc's.
+    """
+
+    def __init__(
+        self,
+        *,
+        pos: np.ndarray,
+        step: np.ndarray,
+        rad: np.ndarray,
+        reach: np.ndarray,
+        offset: int,
+        clearance: float,
+    ) -> None:
+        self.pos, self.step, self.rad, self.offset = pos, step, rad, offset
         self.yielding = np.zeros(len(pos), dtype=bool)
         """Rows of the agents behind, not at their goal: they may still make way."""
+        agents = pos[offset:]
+        self.rx = agents[:, None, 0] - pos[None, :, 0]
+        self.ry = agents[:, None, 1] - pos[None, :, 1]
+        now = np.sqrt(self.rx * self.rx + self.ry * self.ry)
+        needed = rad[None, :] + rad[offset:, None] + clearance
+        self.threshold = np.minimum(needed, now)
+        """Distance to keep: ``needed``, or no closer than now for discs already closer."""
+        # ``reach`` bounds every row's step this tick (an agent's candidates and escapes are
+        # no longer than its step): a disc beyond it, with room to spare for rounding, keeps
+        # clear of every motion, so leaving it out changes no answer.
+        bound = rad[None, :] + rad[offset:, None] + reach[offset:, None] + reach[None, :]
+        self.near = now <= (bound + clearance) * (1.0 + 1e-6) + 1e-6
+        own = np.arange(len(agents))
+        self.near[own, offset + own] = False
 
-    def sweep(
-        self, row: int, position: np.ndarray, radius: float, options: np.ndarray, clearance: float
-    ) -> _Sweep:
-        """The swept-disc test of the motions in ``options`` of the disc in ``row``."""
-        near = self._near(row, position, radius, options, clearance)
+    def sweep(self, k: int) -> _Sweep:
+        """The swept-disc test of agent ``k``'s motions against the discs near it."""
+        near = np.flatnonzero(self.near[k])
         return _Sweep(
-            position,
-            radius,
-            self.pos[near],
-            self.step[near],
-            self.rad[near],
-            self.yielding[near],
-            clearance,
+            zip(
+                self.rx[k, near].tolist(),
+                self.ry[k, near].tolist(),
+                self.step[near, 0].tolist(),
+                self.step[near, 1].tolist(),
+                self.threshold[k, near].tolist(),
+                strict=True,
+            ),
+            self.yielding[near].tolist(),
         )
-
-    def _near(
-        self, row: int, position: np.ndarray, radius: float, options: np.ndarray, clearance: float
-    ) -> np.ndarray:
-        """The other discs any motion in ``options`` could come within ``clearance`` of."""
-        reach = float(np.hypot(*options.T).max())
-        gap = self.pos - position
-        moves = np.sqrt(np.einsum("ij,ij->i", self.step, self.step))
-        near = (
-            np.sqrt(np.einsum("ij,ij->i", gap, gap))
-            <= (self.rad + radius + reach + moves + clearance) * (1.0 + 1e-9) + 1e-9
-        )
-        near[row] = False
-        return near
 
 
 class _Sweep:
@@ -409,34 +442,13 @@ class _Sweep:
     motion at a time, on Python floats: the same IEEE operations in the same order, so it
     answers as the numpy test does to the bit."""
 
-    def __init__(
-        self,
-        position: np.ndarray,
-        radius: float,
-        other_pos: np.ndarray,
-        other_step: np.ndarray,
-        other_rad: np.ndarray,
-        yielding: np.ndarray,
-        clearance: float,
-    ) -> None:
-        px, py, r = float(position[0]), float(position[1]), float(radius)
+    def __init__(self, rows: Iterable[_Row], behind: list[bool]) -> None:
         self.ahead: list[_Row] = []
         """Discs that will move as planned or hold still: obstacles, outsiders, agents ahead."""
         self.behind: list[_Row] = []
         """Agents behind, which may still make way."""
-        for (qx, qy), (ex, ey), q, behind in zip(
-            other_pos.tolist(),
-            other_step.tolist(),
-            other_rad.tolist(),
-            yielding.tolist(),
-            strict=True,
-        ):
-            rx, ry = px - qx, py - qy
-            needed = q + r + clearance
-            now = math.sqrt(rx * rx + ry * ry)  # how far apart they stand
-            (self.behind if behind else self.ahead).append(
-                (rx, ry, ex, ey, needed if needed <= now else now)
-            )
+        for row, later in zip(rows, behind, strict=True):
+            (self.behind if later else self.ahead).append(row)
 
     def check(self, dx: float, dy: float) -> tuple[bool, bool]:
         """Whether the motion ``(dx, dy)`` keeps clear of the discs that will not make way,
@@ -493,14 +505,14 @@ def _claim_margin(x: float, y: float, held: list[_Row]) -> float:
     return margin
 
 
-def _rotate(unit: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
-    return np.column_stack((unit[0] * cos - unit[1] * sin, unit[0] * sin + unit[1] * cos))
+_THETA = 2.0 * np.pi * np.arange(_ESCAPE_HEADINGS) / _ESCAPE_HEADINGS
+_HEADINGS = np.column_stack((np.sin(_THETA), -np.cos(_THETA)))
+"""Unit vectors of the headings an agent making way may take, North first, clockwise."""
 
 
 def _escapes(position: np.ndarray, target: np.ndarray, step: float) -> np.ndarray:
     """Full and half steps on evenly spaced headings, nearest the target first."""
-    theta = 2.0 * np.pi * np.arange(_ESCAPE_HEADINGS) / _ESCAPE_HEADINGS
-    unit = np.column_stack((np.sin(theta), -np.cos(theta)))
+    unit = _HEADINGS
     options = np.concatenate((step * unit, 0.5 * step * unit))
     end_gap = np.hypot(*(target - position - options).T)
     return options[np.argsort(end_gap, kind="stable")]

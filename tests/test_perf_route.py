@@ -15,12 +15,17 @@ from sass_bt.planning.api import RouteAgent, RoutingRequest
 
 
 class _WholeMatrix(PriorityRouting):
-    """:class:`PriorityRouting` choosing as first written: every option against every disc
-    near it in one numpy test, the claims' margins of every option at once."""
+    """:class:`PriorityRouting` as first written: its candidates built in numpy, every option
+    tested against every disc near it in one numpy test, the claims' margins of every option
+    at once."""
 
-    def _choose(self, row, position, radius, step, target, candidates, discs, claims):  # type: ignore[no-untyped-def]
+    def _candidates(self, position, target, goal, step):  # type: ignore[no-untyped-def]
+        return _numpy_candidates(self, position, target, goal, step)
+
+    def _choose(self, agent, position, radius, step, target, candidates, discs, claims):  # type: ignore[no-untyped-def]
         if len(candidates) == 0:
             return None, None
+        row = discs.offset + agent
         if not self.make_way:
             free, _ = _free_both(discs, row, position, radius, candidates, self.clearance)
             hits = np.flatnonzero(free)
@@ -52,6 +57,33 @@ class _WholeMatrix(PriorityRouting):
             preferred = np.concatenate((preferred, np.flatnonzero(margin[: len(candidates)] < 0)))
         hits = preferred[free[preferred]]
         return (options[hits[0]] if len(hits) else None), claim
+
+
+def _numpy_candidates(planner, position, target, goal, step):  # type: ignore[no-untyped-def]
+    """:meth:`PriorityRouting._candidates` as first written, in numpy."""
+    delta = target - position
+    distance = math.hypot(float(delta[0]), float(delta[1]))
+    if step <= 0.0 or distance < 1e-9:
+        return np.empty((0, 2))
+    unit = delta / distance
+    straight = unit * min(step, distance)
+    if not planner.allow_detours or not planner.detour_angles:
+        return straight[None, :]
+    slack = step if planner.detour_slack is None else planner.detour_slack
+    theta = np.radians(np.asarray(planner.detour_angles))
+    cos, sin = np.cos(theta), np.sin(theta)
+
+    def rotate(sin):  # type: ignore[no-untyped-def]
+        return np.column_stack((unit[0] * cos - unit[1] * sin, unit[0] * sin + unit[1] * cos))
+
+    right, left = step * rotate(sin), step * rotate(-sin)
+    to_goal = goal - position
+    left_first = np.hypot(*(to_goal - left).T) < np.hypot(*(to_goal - right).T) - 1e-9
+    first = np.where(left_first[:, None], left, right)
+    second = np.where(left_first[:, None], right, left)
+    detours = np.stack((first, second), axis=1).reshape(-1, 2)
+    keep = np.hypot(*(delta - detours).T) <= distance + slack
+    return np.concatenate((straight[None, :], detours[keep]))
 
 
 def _margins(ends, radius, claims, clearance):  # type: ignore[no-untyped-def]
@@ -110,8 +142,14 @@ def _crowd(seed: int) -> RoutingRequest:
 
 @pytest.mark.parametrize(
     "params",
-    [{}, {"make_way": False}, {"allow_detours": False}, {"geodesic": False}],
-    ids=["default", "no-make-way", "no-detours", "no-geodesic"],
+    [
+        {},
+        {"make_way": False},
+        {"allow_detours": False},
+        {"geodesic": False},
+        {"detour_slack": 0.0, "detour_angles": (20.0, 90.0, 170.0)},
+    ],
+    ids=["default", "no-make-way", "no-detours", "no-geodesic", "no-slack"],
 )
 def test_priority_routing_plans_as_the_whole_matrix_test(params: dict) -> None:
     fast, slow = PriorityRouting(**params), _WholeMatrix(**params)
@@ -127,3 +165,58 @@ def test_priority_routing_plans_as_the_whole_matrix_test(params: dict) -> None:
         moved += sum(1 for s in steps if s != (0.0, 0.0))
         waited += getattr(want, "waits", 0)
     assert moved > 100 and waited > 20  # both outcomes were exercised
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_disc_left_out_of_an_agents_sweep_is_clear_of_every_motion(seed: int) -> None:
+    # Discs are placed around the cut-off (radii plus both reaches), where rounding matters.
+    rng = np.random.default_rng(seed)
+    clearance = 1e-6
+    n_obs, n_mov, n_agents = 40, 40, 12
+    rows = n_obs + n_mov + n_agents
+    rad = rng.choice([5.0, 10.0], size=rows)
+    reach = np.concatenate(
+        (np.zeros(n_obs), rng.uniform(0.0, 10.0, n_mov), rng.choice([3.0, 10.0], n_agents))
+    )
+    agents = rng.uniform(0.0, 1000.0, size=(n_agents, 2))
+    host = rng.integers(0, n_agents, size=rows)
+    cut = rad + rad[n_obs + n_mov + host] + reach + reach[n_obs + n_mov + host] + clearance
+    angle = rng.uniform(0.0, 2.0 * np.pi, rows)
+    spread = cut * (1.0 + rng.choice([-1e-3, 0.0, 1e-12, 1e-9, 1e-3], size=rows))
+    pos = agents[host] + spread[:, None] * np.column_stack((np.cos(angle), np.sin(angle)))
+    pos[n_obs + n_mov :] = agents
+    heading = rng.uniform(0.0, 2.0 * np.pi, rows)
+    step = reach[:, None] * np.column_stack((np.cos(heading), np.sin(heading)))
+    step[n_obs + n_mov :] = 0.0
+    discs = priority_routing._Discs(
+        pos=pos,
+        step=step,
+        rad=rad,
+        reach=reach,
+        offset=n_obs + n_mov,
+        clearance=clearance,
+    )
+    left_out = 0
+    for k in range(n_agents):
+        here, r = agents[k], rad[n_obs + n_mov + k]
+        # Every motion up to the agent's step, every later step of an agent behind.
+        motions = reach[n_obs + n_mov + k] * np.column_stack(
+            (np.cos(np.linspace(0, 2 * np.pi, 73)), np.sin(np.linspace(0, 2 * np.pi, 73)))
+        )
+        for j in np.flatnonzero(~discs.near[k]):
+            if j == n_obs + n_mov + k:
+                continue
+            left_out += 1
+            moves = [step[j]] if j < n_obs + n_mov else list(motions * reach[j] / 10.0)
+            for move in moves:
+                clear = shared.swept_clear(
+                    here,
+                    r,
+                    motions,
+                    pos[j][None, :],
+                    np.asarray(move)[None, :],
+                    rad[j : j + 1],
+                    clearance,
+                )
+                assert clear.all(), (k, j)
+    assert left_out > 100 and discs.near.sum() > 30  # both sides of the cut-off were tried
