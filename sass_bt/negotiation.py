@@ -9,6 +9,7 @@ in use, robots holding the same data always agree.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import io
 import operator
@@ -440,9 +441,11 @@ def rectangle_pairs(
         candidates = geometry.candidate_pairs(centre, 2.0 * float(reach.max()))
         i, j = candidates[:, 0], candidates[:, 1]
     else:
-        i, j = np.triu_indices(n, k=1)
+        i, j = _upper_pairs(n)
     d = centre[j] - centre[i]
     near = np.hypot(d[:, 0], d[:, 1]) <= reach[i] + reach[j]
+    if not near.any():  # no two rectangles within reach: nothing to test on the four axes
+        return np.empty((0, 2), dtype=np.intp)
     i, j, d = i[near], j[near], d[near]
     normal = np.column_stack((-axis[:, 1], axis[:, 0]))
     # The four separating axes of every pair at once, stacked on a leading axis: the same
@@ -457,6 +460,15 @@ def rectangle_pairs(
     )
     apart = (np.abs(_dots(d[None], tests)) >= extent_i + extent_j).any(axis=0)
     return np.column_stack((i[~apart], j[~apart])).astype(np.intp)
+
+
+@functools.lru_cache(maxsize=_KD_PAIRS_ABOVE + 1)
+def _upper_pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """``np.triu_indices(n, k=1)``, made once per size (read only: callers index with it)."""
+    i, j = np.triu_indices(n, k=1)
+    i.flags.writeable = False
+    j.flags.writeable = False
+    return i, j
 
 
 def _dots(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -380,7 +380,9 @@ class Simulation:
         if len(alive) < 2:
             return
         pos = w.position[alive]
-        dist, idx = cKDTree(pos).query(pos, k=2)
+        # With every robot alive the tick's neighbour tree holds these very points.
+        tree = self._kdtree_now() if len(alive) == w.n else cKDTree(pos)
+        dist, idx = tree.query(pos, k=2)
         j = alive[idx[:, 1]]
         gap = dist[:, 1] - (w.radius[alive] + w.radius[j])
         self.gap[alive] = gap

@@ -1,0 +1,89 @@
+"""Per-tick services that skip work: the same answers as doing it.
+
+Step rectangles with no two within reach return no pair without the separating-axis test;
+the index pairs of small sets are made once per size; a tick's clearances come from the
+tick's neighbour tree when every robot is alive; static discs near one robot come from
+its own neighbour row.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from sass_bt.negotiation import _upper_pairs, rectangle_pairs
+from sass_bt.scenario.schema import load_scenario
+from sass_bt.sim.simulation import Simulation
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _every_pair(pos: np.ndarray, step: np.ndarray, rad: np.ndarray) -> list[list[int]]:
+    """Each pair alone through ``rectangle_pairs`` (two rectangles at a time)."""
+    n = len(pos)
+    return [
+        [i, j]
+        for i in range(n)
+        for j in range(i + 1, n)
+        if len(rectangle_pairs(pos[[i, j]], step[[i, j]], rad[[i, j]]))
+    ]
+
+
+@pytest.mark.parametrize("spread", [60.0, 400.0, 5000.0])
+def test_rectangle_pairs_are_those_of_each_pair_alone(spread: float) -> None:
+    rng = np.random.default_rng(int(spread))
+    n = 25
+    pos = rng.uniform(0, spread, (n, 2))
+    step = rng.normal(size=(n, 2)) * rng.choice([0.0, 8.0], size=(n, 1))
+    rad = rng.uniform(5.0, 12.0, n)
+    got = rectangle_pairs(pos, step, rad)
+    assert got.dtype == np.intp and got.shape[1] == 2
+    assert got.tolist() == _every_pair(pos, step, rad)
+    if spread == 5000.0:
+        assert got.tolist() == []
+
+
+def test_cached_index_pairs_are_read_only_triu_indices() -> None:
+    for n in (2, 5, 64):
+        i, j = _upper_pairs(n)
+        want_i, want_j = np.triu_indices(n, k=1)
+        assert np.array_equal(i, want_i) and np.array_equal(j, want_j)
+        with pytest.raises(ValueError):
+            i[0] = 1
+    assert _upper_pairs(7) is _upper_pairs(7)
+
+
+def test_clearances_from_the_ticks_tree_equal_a_fresh_trees() -> None:
+    sim = Simulation(load_scenario(ROOT / "scenarios" / "static.yaml"))
+    for _ in range(40):
+        sim.step()
+    w = sim.world
+    assert w.alive.all()
+    sim._update_clearance()
+    dist, idx = cKDTree(w.position).query(w.position, k=2)
+    want = dist[:, 1] - (w.radius + w.radius[idx[:, 1]])
+    assert np.array_equal(sim.gap, want)
+
+
+def test_static_discs_near_one_robot_equal_a_scan_of_every_disc() -> None:
+    sim = Simulation(load_scenario(ROOT / "scenarios" / "static.yaml"))
+    for _ in range(30):
+        sim.step()
+    w = sim.world
+    sim.routing[::3] = True  # some robots routing: no static discs to the others
+    reach = 41.0
+    for k in range(w.n):
+        here = (float(w.position[k, 0]), float(w.position[k, 1]))
+        got = sim.static_near((here,), reach, exclude=k)
+        exclude = -1 if sim.routing[k] else k
+        want = tuple(
+            (float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j]))
+            for j in range(w.n)
+            if j != exclude
+            and not sim.routing[j]
+            and np.hypot(*(w.position[j] - w.position[k])) <= reach
+        )
+        assert got == want
