@@ -519,13 +519,15 @@ def _grid_graph(free: NDArray[np.bool_], h: float) -> csr_matrix:
     edge[:-1, 1:, 1] = free[:-1, 1:] & free[1:, :-1]
     edge[:-1, :, 2] = free[:-1, :] & free[1:, :]
     edge[:-1, :-1, 3] = free[:-1, :-1] & free[1:, 1:]
-    flat = edge.reshape(n, 4)
+    # Whole-array steps only: a node's edge count is the popcount of its four flags read as
+    # one 32-bit word, and its edges, in row-major order, are the set flags.
     indptr = np.zeros(n + 1, dtype=np.int32)
-    np.cumsum(np.count_nonzero(flat, axis=1), out=indptr[1:])
-    rows, kinds = np.nonzero(flat)
+    np.cumsum(np.bitwise_count(edge.view(np.uint32).reshape(n)), dtype=np.int32, out=indptr[1:])
+    at = np.flatnonzero(edge).astype(np.int32)
+    kinds = at & 3
     step = np.array([1, nx - 1, nx, nx + 1], dtype=np.int32)
-    length = np.array([h, h * np.sqrt(2), h, h * np.sqrt(2)])
-    return csr_matrix((length[kinds], rows.astype(np.int32) + step[kinds], indptr), shape=(n, n))
+    length = np.where(kinds & 1, h * np.sqrt(2), h)
+    return csr_matrix((length, (at >> 2) + np.take(step, kinds), indptr), shape=(n, n))
 
 
 def _follow(
