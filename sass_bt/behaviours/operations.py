@@ -402,11 +402,15 @@ class _RouteBoard:
         """Proposals outside ``mine_set`` whose robots stand within ``near`` of (x, y) on
         both axes, in robot-id order."""
         known = self.known
-        rows = range(len(known)) if len(known) <= _BOARD_SCAN else self._candidates(x, y, near)
+        pool = (
+            known
+            if len(known) <= _BOARD_SCAN
+            else map(known.__getitem__, self._candidates(x, y, near))
+        )
         return tuple(
             p
-            for p in map(known.__getitem__, rows)
-            if p[0].id not in mine_set and abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near
+            for p in pool
+            if abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near and p[0].id not in mine_set
         )
 
     def _candidates(self, x: float, y: float, near: float) -> list[int]:
