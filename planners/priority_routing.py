@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
-from collections.abc import Iterable
 from typing import Any, ClassVar
 
 import numpy as np
@@ -152,7 +151,7 @@ class PriorityRouting:
         )
         # What holds still for sure this tick: the obstacles and the agents at their goal.
         arrived = np.hypot(*(goal - pos).T) < _AT_GOAL
-        discs.yielding[offset:] = ~arrived
+        discs.behind(~arrived)
         static_xy = np.concatenate((obstacles[:, :2], pos[arrived]))
         static_r = np.concatenate((obstacles[:, 2], rad[arrived]))
         claims: list[tuple[np.ndarray, np.ndarray, float]] = []
@@ -165,7 +164,7 @@ class PriorityRouting:
                 continue
             target = self._target(pos[k], goal[k], rad[k], static_xy, static_r)
             candidates = self._known_candidates(pos[k], target, goal[k], float(reach[k]))
-            discs.yielding[offset + k] = False
+            discs.plans(k)
             chosen, claim = self._choose(
                 k, pos[k], rad[k], reach[k], target, candidates, discs, claims
             )
@@ -176,7 +175,7 @@ class PriorityRouting:
                 waits += 1
                 steps.append((0.0, 0.0))
                 continue
-            discs.step[offset + k] = chosen
+            discs.commit(k, chosen)
             steps.append((float(chosen[0]), float(chosen[1])))
         return RoutingPlan(steps=tuple(steps), waits=waits)
 
@@ -420,21 +419,44 @@ class _Discs:
         self.near = now <= (bound + clearance) * (1.0 + 1e-6) + 1e-6
         own = np.arange(len(agents))
         self.near[own, offset + own] = False
+        # The same on Python floats, agent by agent: a sweep reads a few discs at a time.
+        k, j = np.nonzero(self.near)
+        self._near: list[list[tuple[int, float, float, float]]] = [[] for _ in own]
+        for row in zip(
+            k.tolist(),
+            j.tolist(),
+            self.rx[k, j].tolist(),
+            self.ry[k, j].tolist(),
+            self.threshold[k, j].tolist(),
+            strict=True,
+        ):
+            self._near[row[0]].append(row[1:])
+        self._moves: list[list[float]] = step.tolist()
+        self._later: list[bool] = [False] * len(pos)
+
+    def behind(self, yielding: np.ndarray) -> None:
+        """Mark the agents that may still make way (all but those at their goal, at first)."""
+        self.yielding[self.offset :] = yielding
+        self._later[self.offset :] = yielding.tolist()
+
+    def plans(self, k: int) -> None:
+        """Agent ``k`` plans now: it no longer makes way for those ahead."""
+        self.yielding[self.offset + k] = False
+        self._later[self.offset + k] = False
+
+    def commit(self, k: int, step: np.ndarray) -> None:
+        """Agent ``k`` takes ``step`` this tick."""
+        self.step[self.offset + k] = step
+        self._moves[self.offset + k] = [float(step[0]), float(step[1])]
 
     def sweep(self, k: int) -> _Sweep:
         """The swept-disc test of agent ``k``'s motions against the discs near it."""
-        near = np.flatnonzero(self.near[k])
-        return _Sweep(
-            zip(
-                self.rx[k, near].tolist(),
-                self.ry[k, near].tolist(),
-                self.step[near, 0].tolist(),
-                self.step[near, 1].tolist(),
-                self.threshold[k, near].tolist(),
-                strict=True,
-            ),
-            self.yielding[near].tolist(),
-        )
+        sweep = _Sweep()
+        moves, later = self._moves, self._later
+        for j, rx, ry, threshold in self._near[k]:
+            ex, ey = moves[j]
+            (sweep.behind if later[j] else sweep.ahead).append((rx, ry, ex, ey, threshold))
+        return sweep
 
 
 class _Sweep:
@@ -442,13 +464,11 @@ class _Sweep:
     motion at a time, on Python floats: the same IEEE operations in the same order, so it
     answers as the numpy test does to the bit."""
 
-    def __init__(self, rows: Iterable[_Row], behind: list[bool]) -> None:
+    def __init__(self) -> None:
         self.ahead: list[_Row] = []
         """Discs that will move as planned or hold still: obstacles, outsiders, agents ahead."""
         self.behind: list[_Row] = []
         """Agents behind, which may still make way."""
-        for row, later in zip(rows, behind, strict=True):
-            (self.behind if later else self.ahead).append(row)
 
     def check(self, dx: float, dy: float) -> tuple[bool, bool]:
         """Whether the motion ``(dx, dy)`` keeps clear of the discs that will not make way,

@@ -133,6 +133,8 @@ def overlaps(positions: ArrayLike, radii: ArrayLike, tol: float = 1e-9) -> IntAr
     rad = np.broadcast_to(np.asarray(radii, dtype=float), (len(pos),))
     if len(pos) < 2:
         return _empty_pairs()
+    if len(pos) <= _FEW and _clearly_apart(pos.tolist(), rad.tolist(), tol):
+        return _empty_pairs()
     candidates = _candidate_pairs(pos, 2.0 * float(rad.max()))
     if len(candidates) == 0:
         return candidates
@@ -140,6 +142,23 @@ def overlaps(positions: ArrayLike, radii: ArrayLike, tol: float = 1e-9) -> IntAr
     distance = np.sqrt(np.einsum("ij,ij->i", gap, gap))
     limit = rad[candidates[:, 0]] + rad[candidates[:, 1]] - tol
     return candidates[distance < limit]
+
+
+_FEW = 24
+"""Up to this many discs, :func:`overlaps` first tries every pair on Python floats."""
+
+
+def _clearly_apart(pos: list[list[float]], rad: list[float], tol: float) -> bool:
+    """Whether every pair is farther apart than ``r_i + r_j − tol`` by a margin (relative
+    1e-12) that no rounding of the distance can close: then :func:`overlaps` finds no pair,
+    whatever the order of its operations, and a pair near the limit is left to it."""
+    for i, ((xi, yi), ri) in enumerate(zip(pos, rad, strict=True)):
+        for (xj, yj), rj in zip(pos[i + 1 :], rad[i + 1 :], strict=True):
+            dx, dy = xi - xj, yi - yj
+            limit = ri + rj - tol
+            if limit > 0.0 and not dx * dx + dy * dy > (limit * (1.0 + 1e-12)) ** 2:
+                return False
+    return True
 
 
 def step_toward(positions: ArrayLike, goals: ArrayLike, step: ArrayLike) -> FloatArray:

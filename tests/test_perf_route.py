@@ -220,3 +220,27 @@ def test_a_disc_left_out_of_an_agents_sweep_is_clear_of_every_motion(seed: int) 
                 )
                 assert clear.all(), (k, j)
     assert left_out > 100 and discs.near.sum() > 30  # both sides of the cut-off were tried
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_overlaps_of_a_few_discs_answers_as_the_kd_tree_search(seed: int) -> None:
+    # Pairs at the limit, a hair either side of it, touching, and far apart.
+    rng = np.random.default_rng(seed)
+    found = 0
+    for _ in range(400):
+        n = int(rng.integers(2, 30))
+        rad = rng.choice([5.0, 10.0], size=n)
+        pos = rng.uniform(0.0, 3000.0, size=(n, 2))
+        for _ in range(int(rng.integers(0, 4))):
+            i, j = rng.choice(n, size=2, replace=False)
+            gap = (rad[i] + rad[j] - 1e-9) * (1.0 + rng.choice([-1e-9, -1e-15, 0.0, 1e-15, 1e-9]))
+            angle = rng.uniform(0.0, 2.0 * np.pi)
+            pos[j] = pos[i] + gap * np.array([math.cos(angle), math.sin(angle)])
+        want = geometry._candidate_pairs(pos, 2.0 * float(rad.max()))
+        gap = pos[want[:, 0]] - pos[want[:, 1]]
+        close = np.sqrt(np.einsum("ij,ij->i", gap, gap)) < rad[want[:, 0]] + rad[want[:, 1]] - 1e-9
+        want = want[close]
+        got = geometry.overlaps(pos, rad)
+        assert got.dtype == want.dtype and np.array_equal(got, want)
+        found += len(want) > 0
+    assert found > 20  # overlapping pairs were among them
