@@ -248,6 +248,8 @@ def groups(n: int, pairs: ArrayLike, *, min_size: int = 1) -> list[NDArray[np.in
         # No link, or two nodes (linked iff an edge joins them): the answer needs no graph,
         # and most conflict sets are this small (scipy's call costs ~100x a tiny answer).
         whole = n == 2 and bool(linked.any())
+        if not whole and min_size > 1:
+            return []  # only single nodes, all too small
         sets = [np.arange(n, dtype=np.intp)] if whole else [np.array([k]) for k in range(n)]
         return [members.astype(np.intp) for members in sets if len(members) >= min_size]
     if n + 2 * len(edges) <= SMALL_GRAPH:
