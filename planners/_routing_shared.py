@@ -179,6 +179,45 @@ def swept_clear(
     return np.asarray(closest) >= threshold[None, :]
 
 
+Row = tuple[float, float, float, float, float]
+"""Five Python floats: one disc of a swept test (see :func:`clear_of`), or one claim."""
+
+
+def swept_rows(
+    position: tuple[float, float],
+    radius: float,
+    others: Iterable[tuple[float, float, float, float, float]],
+    clearance: float,
+) -> list[Row]:
+    """The rows :func:`clear_of` tests, for other discs ``(x, y, dx, dy, r)``: what
+    :func:`swept_clear` computes of them before it looks at the motions, on Python floats."""
+    px, py = position
+    rows: list[Row] = []
+    for qx, qy, ex, ey, q in others:
+        rx, ry = px - qx, py - qy
+        needed = q + radius + clearance
+        now = math.sqrt(rx * rx + ry * ry)  # how far apart they stand
+        rows.append((rx, ry, ex, ey, needed if needed <= now else now))
+    return rows
+
+
+def clear_of(rows: list[Row], dx: float, dy: float) -> bool:
+    """:func:`swept_clear` of one motion ``(dx, dy)`` against every row ``(rx, ry, ex, ey,
+    threshold)`` (``(rx, ry)`` = the disc's position minus the other's, ``(ex, ey)`` the
+    other's step), on Python floats: the same IEEE operations in the same order as
+    :func:`~sass_bt.geometry.min_distance_during_motion`, so it answers alike to the bit
+    (``now``, with no motion, is ``sqrt(rx² + ry²)`` exactly: ``t = 0`` adds nothing)."""
+    for rx, ry, ex, ey, threshold in rows:
+        vx, vy = dx - ex, dy - ey
+        speed2 = vx * vx + vy * vy
+        t = -(rx * vx + ry * vy) / speed2 if speed2 > 0.0 else 0.0
+        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        cx, cy = rx + t * vx, ry + t * vy
+        if not math.sqrt(cx * cx + cy * cy) >= threshold:
+            return False
+    return True
+
+
 def number(value: Any, name: str, owner: str) -> float:
     """A finite number (not a bool)."""
     if isinstance(value, bool) or not isinstance(value, int | float):

@@ -112,12 +112,10 @@ class PaperStopGo:
             if arrived[k]:
                 continue  # already there: it passes the turn
             options = self._options(k, pos, goal, rad, agents[k].step, obstacles)
-            free = self._free(k, pos, rad, options, obstacles, moving)
-            hits = np.flatnonzero(free)
-            if len(hits) == 0:
+            first = self._first_free(k, pos, rad, options, obstacles, moving)
+            if first is None:
                 passes += 1
                 continue
-            first = int(hits[0])
             fallbacks += int(first > 0)
             steps[k] = (float(options[first, 0]), float(options[first, 1]))
             break
@@ -155,9 +153,9 @@ class PaperStopGo:
             if theta1 < theta:
                 angle = heading + (theta - theta1) + math.radians(self.turn_degrees)
                 angle += self.turn_radians
-                first = step * np.array([math.cos(angle), math.sin(angle)])
+                first = (step * math.cos(angle), step * math.sin(angle))
                 turned = True
-        options = [first]
+        options: list[Any] = [first]
         if turned:
             options.append(straight)
         target = self._target(here, goal[k], float(rad[k]), pos, k, obstacles)
@@ -170,7 +168,7 @@ class PaperStopGo:
             for angle in self.fallback_angles:
                 for side in (1.0, -1.0):
                     a = base + side * math.radians(angle)
-                    options.append(step * np.array([math.cos(a), math.sin(a)]))
+                    options.append((step * math.cos(a), step * math.sin(a)))
         return np.array(options, dtype=float)
 
     def _target(
@@ -195,7 +193,7 @@ class PaperStopGo:
             resolution=None,
         )
 
-    def _free(
+    def _first_free(
         self,
         k: int,
         pos: np.ndarray,
@@ -203,18 +201,23 @@ class PaperStopGo:
         options: np.ndarray,
         obstacles: np.ndarray,
         moving: np.ndarray,
-    ) -> np.ndarray:
-        """For each option: does the mover's swept disc keep clear of every other disc?
+    ) -> int | None:
+        """The first option whose swept disc keeps clear of every other disc, or ``None``.
 
-        The other agents hold still; obstacles are static; committed moves move.
+        The other agents hold still; obstacles are static; committed moves move. Tested one
+        option at a time on Python floats (a set holds a few discs; most first options are
+        free), as :func:`~planners._routing_shared.swept_clear` would, to the bit.
         """
-        others = np.delete(np.arange(len(pos)), k)
-        other_pos = np.concatenate((pos[others], obstacles[:, :2], moving[:, :2]))
-        other_step = np.concatenate((np.zeros((len(others) + len(obstacles), 2)), moving[:, 2:4]))
-        other_rad = np.concatenate((rad[others], obstacles[:, 2], moving[:, 4]))
-        if len(other_pos) == 0:
-            return np.ones(len(options), dtype=bool)
-        clear = shared.swept_clear(
-            pos[k], float(rad[k]), options, other_pos, other_step, other_rad, self.clearance
-        )
-        return np.all(clear, axis=1)
+        others = [
+            (x, y, 0.0, 0.0, r)
+            for j, ((x, y), r) in enumerate(zip(pos.tolist(), rad.tolist(), strict=True))
+            if j != k
+        ]
+        others += [(x, y, 0.0, 0.0, r) for x, y, r in obstacles.tolist()]
+        others += [tuple(m) for m in moving.tolist()]
+        here = (float(pos[k, 0]), float(pos[k, 1]))
+        rows = shared.swept_rows(here, float(rad[k]), others, self.clearance)
+        for i, (dx, dy) in enumerate(options.tolist()):
+            if shared.clear_of(rows, dx, dy):
+                return i
+        return None

@@ -377,8 +377,7 @@ class PriorityRouting:
 # --------------------------------------------------------------------------- helpers
 
 
-_Row = tuple[float, float, float, float, float]
-"""Five Python floats: one disc of a swept test, or one claim."""
+_Row = shared.Row
 
 _MEMO_KEPT = 1 << 14
 """Entries a planner's memo of candidates or of targets keeps before it starts afresh."""
@@ -473,23 +472,9 @@ class _Sweep:
     def check(self, dx: float, dy: float) -> tuple[bool, bool]:
         """Whether the motion ``(dx, dy)`` keeps clear of the discs that will not make way,
         and whether it keeps clear of every disc."""
-        if not _clear_of(self.ahead, dx, dy):
+        if not shared.clear_of(self.ahead, dx, dy):
             return False, False
-        return True, _clear_of(self.behind, dx, dy)
-
-
-def _clear_of(others: list[_Row], dx: float, dy: float) -> bool:
-    """``min_distance_during_motion(position, (dx, dy), q, e) >= threshold`` for every row
-    ``(rx, ry, ex, ey, threshold)``, with ``(rx, ry) = position − q``."""
-    for rx, ry, ex, ey, threshold in others:
-        vx, vy = dx - ex, dy - ey
-        speed2 = vx * vx + vy * vy
-        t = -(rx * vx + ry * vy) / speed2 if speed2 > 0.0 else 0.0
-        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
-        cx, cy = rx + t * vx, ry + t * vy
-        if not math.sqrt(cx * cx + cy * cy) >= threshold:
-            return False
-    return True
+        return True, shared.clear_of(self.behind, dx, dy)
 
 
 def _claim_margins(

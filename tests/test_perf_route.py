@@ -9,6 +9,7 @@ import pytest
 
 from planners import _routing_shared as shared
 from planners import priority_routing
+from planners.paper_routing import PaperStopGo
 from planners.priority_routing import PriorityRouting
 from sass_bt import geometry
 from sass_bt.planning.api import RouteAgent, RoutingRequest
@@ -244,3 +245,39 @@ def test_overlaps_of_a_few_discs_answers_as_the_kd_tree_search(seed: int) -> Non
         assert got.dtype == want.dtype and np.array_equal(got, want)
         found += len(want) > 0
     assert found > 20  # overlapping pairs were among them
+
+
+class _PaperWholeMatrix(PaperStopGo):
+    """:class:`PaperStopGo` testing every option against every other disc in one numpy
+    test, as first written."""
+
+    def _first_free(self, k, pos, rad, options, obstacles, moving):  # type: ignore[no-untyped-def]
+        others = np.delete(np.arange(len(pos)), k)
+        other_pos = np.concatenate((pos[others], obstacles[:, :2], moving[:, :2]))
+        other_step = np.concatenate((np.zeros((len(others) + len(obstacles), 2)), moving[:, 2:4]))
+        other_rad = np.concatenate((rad[others], obstacles[:, 2], moving[:, 4]))
+        if len(other_pos) == 0:
+            return 0
+        clear = shared.swept_clear(
+            pos[k], float(rad[k]), options, other_pos, other_step, other_rad, self.clearance
+        )
+        hits = np.flatnonzero(np.all(clear, axis=1))
+        return int(hits[0]) if len(hits) else None
+
+
+@pytest.mark.parametrize(
+    "params",
+    [{}, {"fallback_angles": ()}, {"geodesic": False, "turn_radians": 0.0}],
+    ids=["default", "no-fallbacks", "no-geodesic"],
+)
+def test_paper_stop_go_plans_as_the_whole_matrix_test(params: dict) -> None:
+    fast, slow = PaperStopGo(**params), _PaperWholeMatrix(**params)
+    rng = np.random.default_rng(0)
+    passes = fallbacks = 0
+    for seed in range(300):
+        request = _crowd(seed)
+        want = slow.plan(request, rng=rng)
+        assert repr(fast.plan(request, rng=rng)) == repr(want), seed
+        passes += getattr(want, "passes", 0)
+        fallbacks += getattr(want, "fallbacks", 0)
+    assert passes > 0 and fallbacks > 10  # blocked movers and fallbacks were exercised
