@@ -15,7 +15,9 @@ import argparse
 import dataclasses
 import json
 import os
+import re
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -401,6 +403,55 @@ def render_benchmark() -> dict | None:
     return {"nodes": 1000, "svg_s": time.perf_counter() - t0, "bytes": len(out or "")}
 
 
+# ----------------------------------------------------------------------------- instructions
+
+
+def _count_child(path: str, variant: str, stop: str) -> None:
+    """Child under callgrind: build the mission's simulation, and run it unless ``stop`` is
+    ``build``: the two counts differ by the run's instructions."""
+    from sass_bt.scenario.schema import load_scenario
+    from sass_bt.sim.simulation import Simulation
+
+    sim = Simulation(with_variant(load_scenario(ROOT / path), variant))
+    if stop == "run":
+        sim.run()
+
+
+def collected(stderr: str) -> int | None:
+    """The instruction count in callgrind's closing lines (``Collected : N``)."""
+    found = re.findall(r"Collected\s*:\s*(\d+)", stderr)
+    return int(found[-1]) if found else None
+
+
+def instructions(path: str, variant: str) -> float | None:
+    """Millions of instructions of one run of the mission, or None without valgrind.
+
+    Counted by callgrind, so they do not drift with the machine as seconds do (this
+    virtual machine's speed varies by up to 2x over a day): a change that saves work shows
+    up in the count of the same run, whatever else the machine is doing. Hash seed and BLAS
+    threads are fixed so that two counts of the same code agree."""
+    valgrind = shutil.which("valgrind")
+    if valgrind is None:
+        return None
+    env = {**os.environ, "PYTHONHASHSEED": "0", "OPENBLAS_NUM_THREADS": "1"}
+    tool = [valgrind, "--tool=callgrind", "--callgrind-out-file=/dev/null", sys.executable]
+    counts = []
+    for stop in ("build", "run"):
+        out = subprocess.run(
+            [*tool, __file__, "--count-child", path, "--variant", variant, "--stop", stop],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+            env=env,
+            check=False,
+        )
+        count = collected(out.stderr)
+        if out.returncode != 0 or count is None:
+            raise RuntimeError(out.stderr[-2000:])
+        counts.append(count)
+    return (counts[1] - counts[0]) / 1e6
+
+
 # ----------------------------------------------------------------------------- main
 
 
@@ -427,6 +478,13 @@ def main() -> int:
     ap.add_argument("--variant", default="detour", help=argparse.SUPPRESS)
     ap.add_argument("--scale-child", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--max-ticks", type=int, help=argparse.SUPPRESS)
+    ap.add_argument("--count-child", help=argparse.SUPPRESS)
+    ap.add_argument("--stop", default="run", help=argparse.SUPPRESS)
+    ap.add_argument(
+        "--instructions",
+        action="store_true",
+        help="also count the instructions of R20+T3's run under each variant (needs valgrind)",
+    )
     ap.add_argument(
         "--r1000-ticks",
         type=int,
@@ -463,6 +521,9 @@ def main() -> int:
         return 0
     if args.child:
         print(json.dumps(_mission(args.child, args.variant, args.max_ticks)))
+        return 0
+    if args.count_child:
+        _count_child(args.count_child, args.variant, args.stop)
         return 0
     if args.scale_child:
         print(json.dumps(_scaling_point(args.scale_child, args.scaling_ticks)))
@@ -510,6 +571,13 @@ def main() -> int:
         f"({cmp['lean_us_per_tick'] / cmp['bare_us_per_tick']:.2f}x the stock tree)"
     )
     print(f"whole-fleet numpy lower bound of a routing tick: {floor_us:.1f} us per robot (N=1000)")
+    if args.instructions:
+        for variant in args.variants.split(","):
+            count = instructions(MISSIONS[0][1], variant)
+            if count is None:
+                print("instructions: valgrind is not installed (apt-get install valgrind)")
+                break
+            print(f"R20+T3 {variant}: {count:.0f} M instructions (callgrind, run minus set-up)")
     rb = render_benchmark()
     if rb:
         print(f"render: {rb['nodes']}-node tree to SVG in {rb['svg_s']:.2f} s")

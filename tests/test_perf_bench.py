@@ -107,3 +107,26 @@ def test_benchmark_formations_never_overlap_and_robots_keep_their_density() -> N
         band_area[n] = (x1 - x0) * (y1 - y0) / n
     # The same area per robot at every N (to within the fixed 20 px margins).
     assert max(band_area.values()) / min(band_area.values()) < 1.25
+
+
+def test_callgrinds_count_is_read_from_its_closing_lines() -> None:
+    bench = _bench()
+    stderr = "==12== Events    : Ir\n==12== Collected : 4551234567\n==12==\n"
+    assert bench.collected(stderr) == 4551234567
+    assert bench.collected("==12== no count here\n") is None
+
+
+def test_the_counted_child_builds_and_runs_the_mission() -> None:
+    import subprocess
+
+    bench = _bench()
+    args = ["--variant", "paper", "--stop"]
+    for stop in ("build", "run"):
+        out = subprocess.run(
+            [sys.executable, bench.__file__, "--count-child", "scenarios/r5-t1.yaml", *args, stop],
+            capture_output=True,
+            text=True,
+            cwd=bench.ROOT,
+            check=False,
+        )
+        assert out.returncode == 0, out.stderr
