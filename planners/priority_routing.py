@@ -31,7 +31,6 @@ from typing import Any, ClassVar
 import numpy as np
 
 from planners import _routing_shared as shared
-from sass_bt import geometry
 from sass_bt.planning.api import Infeasible, Parameter, RoutingPlan, RoutingRequest
 
 _AT_GOAL = shared.AT_GOAL
@@ -336,40 +335,41 @@ class PriorityRouting:
         ]
         margin_now = _claim_margin(px, py, held) if held else math.inf
         blocking = margin_now < 0.0
-        if blocking:
-            options = np.concatenate((candidates, _escapes(position, target, step)))
-        else:
-            options = candidates
-        moves = options.tolist()
         sweep = discs.sweep(agent)
         claim: np.ndarray | None = None
         claimed = False
-        if not blocking:
-            # The candidates in order, those in a claim left out; the first free of the
-            # agents ahead is claimed unless it is free of everyone, and a free one is free
-            # of the agents ahead too, so it is found by then.
-            for i, (ox, oy) in enumerate(moves):
-                if held and _claim_margin(px + ox, py + oy, held) < 0.0:
+        # The options in order, those in a claim left out for now: the first free of the
+        # agents ahead is claimed unless it is free of everyone, and a free one is free of
+        # the agents ahead too, so it is found by then. The escapes come after the
+        # candidates, so they are only built when no candidate is taken.
+        seen: list[tuple[np.ndarray, int, float, float, float]] = []
+        for stage in range(2 if blocking else 1):
+            options = candidates if stage == 0 else _escapes(position, target, step)
+            for i, (ox, oy) in enumerate(options.tolist()):
+                margin = _claim_margin(px + ox, py + oy, held) if held else math.inf
+                if blocking:
+                    seen.append((options, i, ox, oy, margin))
+                if margin < 0.0:
                     continue
                 ahead, everyone = sweep.check(ox, oy)
                 if everyone:
                     return options[i], claim
                 if ahead and not claimed:
                     claimed, claim = True, options[i]
-            return None, claim
-        margin = _claim_margins(position + options, radius, claims, self.clearance)
-        preferred = np.flatnonzero(margin >= 0.0).tolist()
-        away = np.flatnonzero((margin < 0.0) & (margin > margin_now + 1e-9))
-        preferred += away[np.argsort(-margin[away], kind="stable")].tolist()
-        for i in preferred:
-            ahead, everyone = sweep.check(*moves[i])
+            if not blocking:
+                return None, claim
+        # Standing in a claim: the options that take it farther out of the claims, farthest
+        # first; then any candidate, since waiting would not clear it.
+        away = [o for o in seen if margin_now + 1e-9 < o[4] < 0.0]
+        away.sort(key=lambda o: -o[4])
+        for options, i, ox, oy, _ in away:
+            ahead, everyone = sweep.check(ox, oy)
             if everyone:
                 return options[i], claim
             if ahead and not claimed:
                 claimed, claim = True, options[i]
-        # Still standing in a claim: any candidate, since waiting would not clear it.
-        for i in np.flatnonzero(margin[: len(candidates)] < 0.0).tolist():
-            if sweep.check(*moves[i])[1]:
+        for options, i, ox, oy, margin in seen[: len(candidates)]:
+            if margin < 0.0 and sweep.check(ox, oy)[1]:
                 return options[i], claim
         return None, claim
 
@@ -477,25 +477,10 @@ class _Sweep:
         return True, shared.clear_of(self.behind, dx, dy)
 
 
-def _claim_margins(
-    ends: np.ndarray,
-    radius: float,
-    claims: list[tuple[np.ndarray, np.ndarray, float]],
-    clearance: float,
-) -> np.ndarray:
-    """How far a disc resting at each of ``ends`` keeps out of the claimed steps (< 0: in)."""
-    origin = np.array([c[0] for c in claims])
-    motion = np.array([c[1] for c in claims])
-    needed = np.array([c[2] for c in claims]) + radius + clearance
-    gap = geometry.min_distance_during_motion(
-        origin[None, :, :], motion[None, :, :], ends[:, None, :], np.zeros(2)
-    )
-    return np.min(np.asarray(gap) - needed[None, :], axis=1)
-
-
 def _claim_margin(x: float, y: float, held: list[_Row]) -> float:
-    """:func:`_claim_margins` of one point, on Python floats (the same operations in the same
-    order), for claims ``(origin x, origin y, motion x, motion y, distance to keep)``."""
+    """How far a disc resting at ``(x, y)`` keeps out of the claimed steps (< 0: in one),
+    for claims ``(origin x, origin y, motion x, motion y, distance to keep)``: on Python
+    floats, the operations of ``min_distance_during_motion`` in the same order."""
     margin = math.inf
     for ox, oy, mx, my, needed in held:
         rx, ry = ox - x, oy - y
