@@ -135,8 +135,11 @@ def field_target(
     tick with the same goal and discs that starts in that box.
     """
     grown = radii + radius + clearance
-    if len(centers) == 0 or np.all(
-        geometry.segment_distances(here, goal, centers)[0] >= grown - clearance
+    if len(centers) == 0:
+        return goal
+    limit = grown - clearance
+    if geometry.clearly_off_segment(here, goal, centers, limit) or np.all(
+        geometry.segment_distances(here, goal, centers)[0] >= limit
     ):
         return goal
     h = float(resolution or max(radius / 2.0, 1.0))

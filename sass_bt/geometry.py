@@ -239,6 +239,30 @@ def segment_distances(start: ArrayLike, ends: ArrayLike, centers: ArrayLike) -> 
     return np.sqrt(np.einsum("mki,mki->mk", gap, gap))
 
 
+def clearly_off_segment(
+    start: FloatArray, end: FloatArray, centers: FloatArray, limits: FloatArray
+) -> bool:
+    """Whether every centre lies farther than its limit from the segment ``start → end`` by
+    a margin (1e-9 of the coordinates' size) that no rounding of
+    :func:`segment_distances` can close, on Python floats. ``False`` means "not sure": the
+    caller asks :func:`segment_distances` then, so the answer is always the same as its."""
+    ax, ay = float(start[0]), float(start[1])
+    dx, dy = float(end[0]) - ax, float(end[1]) - ay
+    length2 = dx * dx + dy * dy
+    points = centers.tolist()
+    size = max(abs(ax), abs(ay), abs(ax + dx), abs(ay + dy), *(abs(v) for p in points for v in p))
+    margin = 1e-9 * (1.0 + size)
+    for (cx, cy), limit in zip(points, limits.tolist(), strict=True):
+        wx, wy = cx - ax, cy - ay
+        t = (wx * dx + wy * dy) / length2 if length2 > 0.0 else 0.0
+        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        gx, gy = wx - t * dx, wy - t * dy
+        reach = limit + margin
+        if reach > 0.0 and not gx * gx + gy * gy > reach * reach:
+            return False
+    return True
+
+
 def _expand_box(
     lo: FloatArray, hi: FloatArray, centers: FloatArray, radii: FloatArray, pad: float
 ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:

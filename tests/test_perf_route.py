@@ -281,3 +281,25 @@ def test_paper_stop_go_plans_as_the_whole_matrix_test(params: dict) -> None:
         passes += getattr(want, "passes", 0)
         fallbacks += getattr(want, "fallbacks", 0)
     assert passes > 0 and fallbacks > 10  # blocked movers and fallbacks were exercised
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_clearly_off_segment_is_only_said_of_discs_the_exact_test_finds_off(seed: int) -> None:
+    # Discs at their limit from the segment, a hair either side of it, and far off it.
+    rng = np.random.default_rng(seed)
+    said = 0
+    for _ in range(2000):
+        a, b = rng.uniform(0.0, 3000.0, size=(2, 2))
+        b = a + (b - a) * rng.choice([0.0, 1e-3, 1.0])
+        k = int(rng.integers(1, 8))
+        t = rng.uniform(-0.2, 1.2, size=k)
+        normal = rng.normal(size=(k, 2))
+        normal /= np.hypot(*normal.T)[:, None]
+        foot = a + np.clip(t, 0.0, 1.0)[:, None] * (b - a)
+        limits = rng.choice([15.0, 20.0], size=k)
+        off = limits * (1.0 + rng.choice([-1e-9, -1e-15, 0.0, 1e-15, 1e-9, 0.5], size=k))
+        centers = foot + off[:, None] * normal
+        if geometry.clearly_off_segment(a, b, centers, limits):
+            said += 1
+            assert np.all(geometry.segment_distances(a, b, centers)[0] >= limits)
+    assert said > 30  # the quick answer was given
