@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -141,6 +142,19 @@ def _crowd(seed: int) -> RoutingRequest:
     return RoutingRequest(agents=agents, obstacles=obstacles, moving=moving)
 
 
+def _plans_alike(fast: Any, slow: Any) -> list[Any]:
+    """The reference's plans of 300 random crowds, each asserted equal to the fast planner's
+    to the bit (repr tells -0.0 from 0.0)."""
+    rng = np.random.default_rng(0)
+    plans = []
+    for seed in range(300):
+        request = _crowd(seed)
+        want = slow.plan(request, rng=rng)
+        assert repr(fast.plan(request, rng=rng)) == repr(want), seed
+        plans.append(want)
+    return plans
+
+
 @pytest.mark.parametrize(
     "params",
     [
@@ -153,18 +167,9 @@ def _crowd(seed: int) -> RoutingRequest:
     ids=["default", "no-make-way", "no-detours", "no-geodesic", "no-slack"],
 )
 def test_priority_routing_plans_as_the_whole_matrix_test(params: dict) -> None:
-    fast, slow = PriorityRouting(**params), _WholeMatrix(**params)
-    rng = np.random.default_rng(0)
-    moved = waited = 0
-    for seed in range(300):
-        request = _crowd(seed)
-        want = slow.plan(request, rng=rng)
-        got = fast.plan(request, rng=rng)
-        # Equal to the bit, -0.0 and 0.0 told apart.
-        assert repr(got) == repr(want), seed
-        steps = getattr(want, "steps", ())
-        moved += sum(1 for s in steps if s != (0.0, 0.0))
-        waited += getattr(want, "waits", 0)
+    plans = _plans_alike(PriorityRouting(**params), _WholeMatrix(**params))
+    moved = sum(1 for p in plans for s in getattr(p, "steps", ()) if s != (0.0, 0.0))
+    waited = sum(getattr(p, "waits", 0) for p in plans)
     assert moved > 100 and waited > 20  # both outcomes were exercised
 
 
@@ -271,15 +276,9 @@ class _PaperWholeMatrix(PaperStopGo):
     ids=["default", "no-fallbacks", "no-geodesic"],
 )
 def test_paper_stop_go_plans_as_the_whole_matrix_test(params: dict) -> None:
-    fast, slow = PaperStopGo(**params), _PaperWholeMatrix(**params)
-    rng = np.random.default_rng(0)
-    passes = fallbacks = 0
-    for seed in range(300):
-        request = _crowd(seed)
-        want = slow.plan(request, rng=rng)
-        assert repr(fast.plan(request, rng=rng)) == repr(want), seed
-        passes += getattr(want, "passes", 0)
-        fallbacks += getattr(want, "fallbacks", 0)
+    plans = _plans_alike(PaperStopGo(**params), _PaperWholeMatrix(**params))
+    passes = sum(getattr(p, "passes", 0) for p in plans)
+    fallbacks = sum(getattr(p, "fallbacks", 0) for p in plans)
     assert passes > 0 and fallbacks > 10  # blocked movers and fallbacks were exercised
 
 
