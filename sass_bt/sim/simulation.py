@@ -313,11 +313,7 @@ class Simulation:
         reads its row, any other point is queried alone.
         """
         w = self.world
-        if self._near_tick != w.tick:
-            self._refresh_near()
-        rows = self._near.get(reach)
-        if rows is None:
-            rows = self._near_rows(reach)
+        rows = self._near_rows(reach)
         routing = self.routing
         if exclude >= 0 and routing[exclude] and w.alive[exclude]:
             exclude = -1  # a routing robot is no static disc: excluding it changes nothing
