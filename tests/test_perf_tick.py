@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import py_trees
 import pytest
 from scipy.spatial import cKDTree
 
@@ -87,3 +88,31 @@ def test_static_discs_near_one_robot_equal_a_scan_of_every_disc() -> None:
             and np.hypot(*(w.position[j] - w.position[k])) <= reach
         )
         assert got == want
+
+
+def test_at_goal_on_python_floats_decides_as_on_numpy_scalars() -> None:
+    """``IsAtGoal`` reads the position as Python floats: ``**`` is the same libm ``pow`` on
+    both, so every decision, right at the tolerance too, is the numpy scalars' one."""
+    from sass_bt.behaviours.operations import IsAtGoal
+
+    rng = np.random.default_rng(7)
+    tol = 1e-6
+    node = IsAtGoal.__new__(IsAtGoal)
+    inputs: dict[str, object] = {"tolerance": tol}
+    node.get_input = inputs.__getitem__  # type: ignore[method-assign]
+    io = type("IO", (), {})()
+    node.__dict__["io"] = io
+    decided = []
+    for _ in range(3000):
+        goal = rng.uniform(-500, 500, 2)
+        offset = rng.normal(size=2)
+        offset *= rng.choice([0.0, 0.5, 1.0, 2.0]) * tol / max(float(np.hypot(*offset)), 1e-300)
+        position = goal + offset
+        gx, gy = float(goal[0]), float(goal[1])
+        want = (position[0] - gx) ** 2 + (position[1] - gy) ** 2 <= tol**2  # numpy scalars
+        io.position = position
+        inputs["goal"] = (gx, gy)
+        got = node.update() is py_trees.common.Status.SUCCESS
+        assert got == bool(want)
+        decided.append(got)
+    assert any(decided) and not all(decided)

@@ -262,8 +262,10 @@ class IsAtGoal(SassBehaviour):
 
     def update(self) -> S:
         gx, gy = self.get_input("goal")
-        p = self.io.position
-        near = (p[0] - gx) ** 2 + (p[1] - gy) ** 2 <= self.get_input("tolerance") ** 2
+        # On Python floats: the same IEEE subtraction and pow as on numpy's scalars, without
+        # their cost (every routing robot asks this every deliberation round).
+        px, py = self.io.position.tolist()
+        near = (px - gx) ** 2 + (py - gy) ** 2 <= self.get_input("tolerance") ** 2
         return S.SUCCESS if near else S.FAILURE
 
 
@@ -283,11 +285,11 @@ class PlanRoute(SassBehaviour):
     def update(self) -> S:
         io = self.io
         self._set_output("activity", "routing")
-        pos = io.position
+        x, y = io.position.tolist()
         gx, gy = self.get_input("goal")
         goal = (float(gx), float(gy))
         me: RobotInfo = self.get_input("self")
-        here = (float(pos[0]), float(pos[1]))
+        here = (x, y)
         straight = geometry.straight_step(here, goal, io.step_length)
         # Perception: is the straight step blocked by a disc that is not routing?
         statics = io.static_near((here,), _reach(io.radius, io.step_length))
