@@ -12,6 +12,7 @@ import dataclasses
 import functools
 import hashlib
 import io
+import math
 import operator
 import pickle
 from collections.abc import Callable, Mapping, Sequence
@@ -21,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import geometry
-from .comm.graph import groups
+from .comm.graph import _labels, groups
 from .planning.api import RobotInfo
 
 SortKey = Callable[[RobotInfo], Any]
@@ -428,10 +429,30 @@ _KD_PAIRS_ABOVE = 64
 """Above this many rectangles their candidate pairs come from a k-d tree, not every pair."""
 
 
-def rectangle_pairs(
+def rectangle_pairs(positions: ArrayLike, steps: ArrayLike, radii: ArrayLike) -> NDArray[np.intp]:
+    """Index pairs ``i < j`` whose step rectangles intersect (separating axis test)."""
+    pos, step, rad = _rectangle_inputs(positions, steps, radii)
+    if len(pos) <= _FEW_RECTANGLES:
+        few = _few_rectangle_pairs(pos.tolist(), step.tolist(), rad.tolist())
+        if few is not None:
+            return np.array(few, dtype=np.intp).reshape(-1, 2)
+    return _rectangle_pairs(pos, step, rad)
+
+
+def _rectangle_inputs(
+    positions: ArrayLike, steps: ArrayLike, radii: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    pos = np.asarray(positions, dtype=float).reshape(-1, 2)
+    step = np.asarray(steps, dtype=float).reshape(-1, 2)
+    rad = np.asarray(radii, dtype=float).reshape(-1)
+    return pos, step, rad
+
+
+def _rectangle_pairs(
     positions: NDArray[np.float64], steps: NDArray[np.float64], radii: NDArray[np.float64]
 ) -> NDArray[np.intp]:
-    """Index pairs ``i < j`` whose step rectangles intersect (separating axis test)."""
+    """:func:`rectangle_pairs` on arrays: every pair at once (the reference of the Python
+    path, and the path for many rectangles)."""
     centre, axis, half = step_rectangles(positions, steps, radii)
     n = len(centre)
     if n < 2:
@@ -462,6 +483,101 @@ def rectangle_pairs(
     return np.column_stack((i[~apart], j[~apart])).astype(np.intp)
 
 
+_FEW_RECTANGLES = 40
+"""Up to this many rectangles their pairs are found on Python floats: numpy's cost per call,
+not the arithmetic, is most of the array path's time at this size."""
+
+_FAR = (1.0 + 1e-12) ** 2
+_NEAR = (1.0 - 1e-12) ** 2
+
+
+def _few_rectangle_pairs(
+    pos: Sequence[Sequence[float]], step: Sequence[Sequence[float]], rad: Sequence[float]
+) -> list[tuple[int, int]] | None:
+    """:func:`_rectangle_pairs` on Python floats: the same pairs in the same order.
+
+    Most pairs are far apart, so a pre-test on approximate reaches (``math.sqrt``) drops
+    those farther apart than the sum of their reaches by a relative margin of 1e-12, which
+    no rounding of ``sqrt`` against ``np.hypot`` can close, and a sweep along the wider
+    axis skips most of them untested. The rest are decided by the array path's operations
+    in its order (``+ - * / abs`` and comparisons round alike on floats and float64, and
+    ``np.hypot`` of two floats is its elementwise value). ``None``: data the pre-test
+    cannot vouch for (a reach below 1e-100 or above 1e100, a coordinate beyond 1e300, or
+    not a number).
+    """
+    n = len(pos)
+    if n < 2:
+        return []
+    xs: list[float] = []
+    ys: list[float] = []
+    reach: list[float] = []
+    for (px, py), (sx, sy), r in zip(pos, step, rad, strict=True):
+        x, y = px + sx / 2.0, py + sy / 2.0
+        h0 = r + math.sqrt(sx * sx + sy * sy) / 2.0
+        rr = math.sqrt(h0 * h0 + r * r)
+        if not (1e-100 < rr < 1e100 and -1e300 < x < 1e300 and -1e300 < y < 1e300):
+            return None
+        xs.append(x)
+        ys.append(y)
+        reach.append(rr)
+    if max(xs) - min(xs) < max(ys) - min(ys):
+        xs, ys = ys, xs  # sweep along the wider spread: fewer pairs in its window
+    widest = max(reach) * _FAR
+    order = sorted(range(n), key=xs.__getitem__)
+    near: list[tuple[int, int]] = []
+    for k, i in enumerate(order):
+        xi, yi, ri = xs[i], ys[i], reach[i]
+        wide = ri * _FAR + widest  # no pair farther apart on the axis is within reach
+        for j in order[k + 1 :]:
+            dx = xs[j] - xi
+            if dx > wide:
+                break
+            dy = ys[j] - yi
+            s = ri + reach[j]
+            if not dx * dx + dy * dy > s * s * _FAR:
+                near.append((i, j) if i < j else (j, i))
+    if not near:
+        return []
+    near.sort()
+    rects = {k: _exact_rectangle(pos[k], step[k], rad[k]) for k in {k for ab in near for k in ab}}
+    pairs: list[tuple[int, int]] = []
+    for a, b in near:
+        ra, rb = rects[a], rects[b]
+        xa, ya, aax, aay, nax, nay, h0a, h1a = ra
+        xb, yb, abx, aby, nbx, nby, h0b, h1b = rb
+        dx, dy = xb - xa, yb - ya
+        s = reach[a] + reach[b]
+        if not dx * dx + dy * dy < s * s * _NEAR and not _within_reach(dx, dy, ra[6:], rb[6:]):
+            continue
+        for tx, ty in ((aax, aay), (nax, nay), (abx, aby), (nbx, nby)):
+            extent_a = h0a * abs(aax * tx + aay * ty) + h1a * abs(nax * tx + nay * ty)
+            extent_b = h0b * abs(abx * tx + aby * ty) + h1b * abs(nbx * tx + nby * ty)
+            if abs(dx * tx + dy * ty) >= extent_a + extent_b:
+                break
+        else:
+            pairs.append((a, b))
+    return pairs
+
+
+def _within_reach(dx: float, dy: float, half_a: Sequence[float], half_b: Sequence[float]) -> bool:
+    """The array path's ``hypot(d) <= reach_a + reach_b``, for a pair too close to call."""
+    reach_a = float(np.hypot(half_a[0], half_a[1]))
+    return float(np.hypot(dx, dy)) <= reach_a + float(np.hypot(half_b[0], half_b[1]))
+
+
+def _exact_rectangle(p: Sequence[float], s: Sequence[float], r: float) -> tuple[float, ...]:
+    """A step rectangle as :func:`step_rectangles` makes it: centre, axis, normal and
+    half extents."""
+    sx, sy = s
+    length = float(np.hypot(sx, sy)) if sx != 0.0 or sy != 0.0 else 0.0
+    if length > 0:
+        ax, ay = sx / length, sy / length
+    else:
+        ax, ay = 1.0, 0.0
+    h0 = r + length / 2.0
+    return (p[0] + sx / 2.0, p[1] + sy / 2.0, ax, ay, -ay, ax, h0, r)
+
+
 @functools.lru_cache(maxsize=_KD_PAIRS_ABOVE + 1)
 def _upper_pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     """``np.triu_indices(n, k=1)``, made once per size (read only: callers index with it)."""
@@ -477,10 +593,7 @@ def _dots(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]
 
 
 def rectangle_conflict_sets(
-    positions: NDArray[np.float64],
-    steps: NDArray[np.float64],
-    radii: NDArray[np.float64],
-    moving: NDArray[np.bool_],
+    positions: ArrayLike, steps: ArrayLike, radii: ArrayLike, moving: ArrayLike
 ) -> list[NDArray[np.intp]]:
     """The authors' conflict sets: the connected sets of intersecting step rectangles.
 
@@ -489,10 +602,49 @@ def rectangle_conflict_sets(
     as in the authors' loop, where seated robots keep broadcasting. Only sets holding a
     routing robot are returned, each sorted by index.
     """
-    pairs = rectangle_pairs(positions, steps, radii)
-    sets = conflict_sets(len(positions), pairs)
+    pos, step, rad = _rectangle_inputs(positions, steps, radii)
     flags = np.asarray(moving, dtype=bool)
-    return [s for s in sets if flags[s].any()]
+    if len(pos) <= _FEW_RECTANGLES:
+        few = _few_rectangle_pairs(pos.tolist(), step.tolist(), rad.tolist())
+        if few is not None:
+            sets = _pair_sets(len(pos), few, flags.tolist())
+            return [np.array(members, dtype=np.intp) for members in sets]
+    sets_ = conflict_sets(len(pos), _rectangle_pairs(pos, step, rad))
+    return [members for members in sets_ if flags[members].any()]
+
+
+def rectangle_conflict_lists(
+    positions: Sequence[Sequence[float]],
+    steps: Sequence[Sequence[float]],
+    radii: Sequence[float],
+    moving: Sequence[bool],
+) -> list[list[int]]:
+    """:func:`rectangle_conflict_sets` of data held as Python floats (a robot's route
+    proposals), as lists: up to :data:`_FEW_RECTANGLES` no array is made of them."""
+    if len(positions) <= _FEW_RECTANGLES:
+        few = _few_rectangle_pairs(positions, steps, radii)
+        if few is not None:
+            return _pair_sets(len(positions), few, moving)
+    return [
+        members.tolist()
+        for members in rectangle_conflict_sets(
+            np.array(positions, dtype=float),
+            np.array(steps, dtype=float),
+            np.array(radii, dtype=float),
+            np.array(moving, dtype=bool),
+        )
+    ]
+
+
+def _pair_sets(n: int, pairs: list[tuple[int, int]], moving: Sequence[bool]) -> list[list[int]]:
+    """:func:`conflict_sets` of pairs ``i < j`` as lists (the same union-find), only those
+    holding a ``moving`` member."""
+    if not pairs:
+        return []
+    members: list[list[int]] = [[] for _ in range(n)]
+    for k, label in enumerate(_labels(n, [i for i, _ in pairs], [j for _, j in pairs])):
+        members[label].append(k)
+    return [m for m in members if len(m) >= 2 and any(moving[k] for k in m)]
 
 
 ROUTE_MARGIN = 1e-6

@@ -13,7 +13,7 @@ from .. import formation, geometry
 from ..negotiation import (
     ROUTE_MARGIN,
     ranking_digest,
-    rectangle_conflict_sets,
+    rectangle_conflict_lists,
     routing_conflict_sets,
     sort_queue,
 )
@@ -492,13 +492,13 @@ def _rectangle_sets(known: tuple, statics: tuple) -> tuple[tuple[int, ...], ...]
     """
     if not known:
         return ()
-    pos = np.array([p[1] for p in known] + [(x, y) for x, y, _ in statics], dtype=float)
-    step = np.array([p[2] for p in known] + [(0.0, 0.0)] * len(statics), dtype=float).reshape(-1, 2)
-    rad = np.array([p[0].radius for p in known] + [r for _, _, r in statics], dtype=float)
-    moving = np.arange(len(pos)) < len(known)
+    pos = [p[1] for p in known] + [(x, y) for x, y, _ in statics]
+    step = [p[2] for p in known] + [(0.0, 0.0)] * len(statics)
+    rad = [p[0].radius for p in known] + [r for _, _, r in statics]
+    moving = [True] * len(known) + [False] * len(statics)
     ids = [p[0].id for p in known]
-    sets = rectangle_conflict_sets(pos, step, rad, moving)
-    return tuple(tuple(ids[i] for i in cs.tolist() if i < len(known)) for cs in sets)
+    sets = rectangle_conflict_lists(pos, step, rad, moving)
+    return tuple(tuple(ids[i] for i in cs if i < len(known)) for cs in sets)
 
 
 def _conflict_sets(known: tuple) -> tuple[tuple[int, ...], ...]:
