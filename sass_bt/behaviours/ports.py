@@ -184,6 +184,8 @@ class FastPortsMixin(PortsMixin):
         if _debugging:  # this node's ports go through its Client (debug_blackboard)
             self.get_input = self._client_get_input  # type: ignore[method-assign]
             self._set_output = self._client_set_output  # type: ignore[method-assign]
+        elif self._check:  # each write's type checked; the plain write has no test a port
+            self._set_output = self._checked_set_output  # type: ignore[method-assign]
 
     def _register_ports(self, remaps: dict[str, str], namespace: str) -> None:
         """``PortsMixin.setup_ports`` without its debug log lines (each formatted, then
@@ -291,12 +293,18 @@ class FastPortsMixin(PortsMixin):
         raise KeyError(f"{self.name}: input port '{port_name}' not defined") from None
 
     def _set_output(self, port_name: str, value: Any) -> None:
+        try:
+            _STORAGE[self._out_keys[port_name]] = value
+        except KeyError:
+            self._set_other(port_name, value)
+
+    def _checked_set_output(self, port_name: str, value: Any) -> None:
+        """:meth:`_set_output` with the value's type checked (``SASS_CHECK_PORTS``)."""
         key = self._out_keys.get(port_name)
         if key is None:
             self._set_other(port_name, value)
             return
-        if self._check:
-            self._check_type(port_name, value)
+        self._check_type(port_name, value)
         _STORAGE[key] = value
 
     def _set_other(self, port_name: str, value: Any) -> None:
