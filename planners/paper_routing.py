@@ -111,16 +111,43 @@ class PaperStopGo:
         for k in range(len(agents)):
             if arrived[k]:
                 continue  # already there: it passes the turn
-            options = self._options(k, pos, goal, rad, agents[k].step, obstacles)
-            first = self._first_free(k, pos, rad, options, obstacles, moving)
-            if first is None:
+            chosen = self._choose(k, pos, goal, rad, agents[k].step, obstacles, moving)
+            if chosen is None:
                 passes += 1
                 continue
-            fallbacks += int(first > 0)
-            steps[k] = (float(options[first, 0]), float(options[first, 1]))
+            fallbacks += int(chosen[0] > 0)
+            steps[k] = chosen[1]
             break
         waits = sum(1 for k in range(len(agents)) if not arrived[k] and steps[k] == (0.0, 0.0))
         return RoutingPlan(steps=tuple(steps), waits=waits, passes=passes, fallbacks=fallbacks)
+
+    def _choose(
+        self,
+        k: int,
+        pos: np.ndarray,
+        goal: np.ndarray,
+        rad: np.ndarray,
+        step: float,
+        obstacles: np.ndarray,
+        moving: np.ndarray,
+    ) -> tuple[int, tuple[float, float]] | None:
+        """The mover's first free option, as (its place in :meth:`_options`, its step), or
+        ``None``.
+
+        The options are tried in order, and those steering for the next corner around the
+        static discs (a grid search each) are worked out only when the turned and the
+        straight step are both blocked: the answer is the one of testing every option.
+        """
+        rows = self._rows(k, pos, rad, obstacles, moving)
+        head = self._head_options(k, pos, goal, rad, step, obstacles)
+        for i, (dx, dy) in enumerate(head):
+            if shared.clear_of(rows, dx, dy):
+                return i, (dx, dy)
+        tail = self._tail_options(k, pos, goal, rad, step, obstacles)
+        for i, (dx, dy) in enumerate(tail, start=len(head)):
+            if shared.clear_of(rows, dx, dy):
+                return i, (dx, dy)
+        return None
 
     def _options(
         self,
@@ -132,6 +159,21 @@ class PaperStopGo:
         obstacles: np.ndarray,
     ) -> np.ndarray:
         """The mover's steps, best first: the authors' (turned) step, then the fallbacks."""
+        head = self._head_options(k, pos, goal, rad, step, obstacles)
+        tail = self._tail_options(k, pos, goal, rad, step, obstacles)
+        return np.array(head + tail, dtype=float).reshape(-1, 2)
+
+    def _head_options(
+        self,
+        k: int,
+        pos: np.ndarray,
+        goal: np.ndarray,
+        rad: np.ndarray,
+        step: float,
+        obstacles: np.ndarray,
+    ) -> list[tuple[float, float]]:
+        """The authors' step (turned away from the closest other member when that one lies
+        in its collision cone), then, if it was turned, the straight step."""
         here = pos[k]
         to_goal = goal[k] - here
         distance = math.hypot(float(to_goal[0]), float(to_goal[1]))
@@ -155,21 +197,37 @@ class PaperStopGo:
                 angle += self.turn_radians
                 first = (step * math.cos(angle), step * math.sin(angle))
                 turned = True
-        options: list[Any] = [first]
+        options = [(float(first[0]), float(first[1]))]
         if turned:
-            options.append(straight)
+            options.append((float(straight[0]), float(straight[1])))
+        return options
+
+    def _tail_options(
+        self,
+        k: int,
+        pos: np.ndarray,
+        goal: np.ndarray,
+        rad: np.ndarray,
+        step: float,
+        obstacles: np.ndarray,
+    ) -> list[tuple[float, float]]:
+        """The fallbacks: the full step toward the goal or the next corner around the
+        static discs, then full steps turned by growing angles on either side of it."""
+        here = pos[k]
         target = self._target(here, goal[k], float(rad[k]), pos, k, obstacles)
         delta = target - here
         span = math.hypot(float(delta[0]), float(delta[1]))
+        options: list[tuple[float, float]] = []
         if span > _AT_GOAL:
             unit = delta / span
-            options.append(unit * min(step, span))
+            toward = unit * min(step, span)
+            options.append((float(toward[0]), float(toward[1])))
             base = math.atan2(float(unit[1]), float(unit[0]))
             for angle in self.fallback_angles:
                 for side in (1.0, -1.0):
                     a = base + side * math.radians(angle)
                     options.append((step * math.cos(a), step * math.sin(a)))
-        return np.array(options, dtype=float)
+        return options
 
     def _target(
         self,
@@ -193,20 +251,20 @@ class PaperStopGo:
             resolution=None,
         )
 
-    def _first_free(
+    def _rows(
         self,
         k: int,
         pos: np.ndarray,
         rad: np.ndarray,
-        options: np.ndarray,
         obstacles: np.ndarray,
         moving: np.ndarray,
-    ) -> int | None:
-        """The first option whose swept disc keeps clear of every other disc, or ``None``.
+    ) -> list[shared.Row]:
+        """What the mover's swept test needs of every other disc, for
+        :func:`~planners._routing_shared.clear_of`.
 
-        The other agents hold still; obstacles are static; committed moves move. Tested one
-        option at a time on Python floats (a set holds a few discs; most first options are
-        free), as :func:`~planners._routing_shared.swept_clear` would, to the bit.
+        The other agents hold still; obstacles are static; committed moves move. Options
+        are tested one at a time on Python floats (a set holds a few discs; most first
+        options are free), as :func:`~planners._routing_shared.swept_clear` would, to the bit.
         """
         others = [
             (x, y, 0.0, 0.0, r)
@@ -216,8 +274,4 @@ class PaperStopGo:
         others += [(x, y, 0.0, 0.0, r) for x, y, r in obstacles.tolist()]
         others += [tuple(m) for m in moving.tolist()]
         here = (float(pos[k, 0]), float(pos[k, 1]))
-        rows = shared.swept_rows(here, float(rad[k]), others, self.clearance)
-        for i, (dx, dy) in enumerate(options.tolist()):
-            if shared.clear_of(rows, dx, dy):
-                return i
-        return None
+        return shared.swept_rows(here, float(rad[k]), others, self.clearance)

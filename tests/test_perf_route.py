@@ -253,21 +253,25 @@ def test_overlaps_of_a_few_discs_answers_as_the_kd_tree_search(seed: int) -> Non
 
 
 class _PaperWholeMatrix(PaperStopGo):
-    """:class:`PaperStopGo` testing every option against every other disc in one numpy
-    test, as first written."""
+    """:class:`PaperStopGo` working out every option first and testing them all against
+    every other disc in one numpy test, as first written."""
 
-    def _first_free(self, k, pos, rad, options, obstacles, moving):  # type: ignore[no-untyped-def]
+    def _choose(self, k, pos, goal, rad, step, obstacles, moving):  # type: ignore[no-untyped-def]
+        options = self._options(k, pos, goal, rad, step, obstacles)
         others = np.delete(np.arange(len(pos)), k)
         other_pos = np.concatenate((pos[others], obstacles[:, :2], moving[:, :2]))
         other_step = np.concatenate((np.zeros((len(others) + len(obstacles), 2)), moving[:, 2:4]))
         other_rad = np.concatenate((rad[others], obstacles[:, 2], moving[:, 4]))
         if len(other_pos) == 0:
-            return 0
+            return 0, (float(options[0, 0]), float(options[0, 1]))
         clear = shared.swept_clear(
             pos[k], float(rad[k]), options, other_pos, other_step, other_rad, self.clearance
         )
         hits = np.flatnonzero(np.all(clear, axis=1))
-        return int(hits[0]) if len(hits) else None
+        if not len(hits):
+            return None
+        i = int(hits[0])
+        return i, (float(options[i, 0]), float(options[i, 1]))
 
 
 @pytest.mark.parametrize(
@@ -280,6 +284,26 @@ def test_paper_stop_go_plans_as_the_whole_matrix_test(params: dict) -> None:
     passes = sum(getattr(p, "passes", 0) for p in plans)
     fallbacks = sum(getattr(p, "fallbacks", 0) for p in plans)
     assert passes > 0 and fallbacks > 10  # blocked movers and fallbacks were exercised
+
+
+class _CountingPaper(PaperStopGo):
+    """:class:`PaperStopGo` counting its corner searches (one per ``_tail_options``)."""
+
+    searches = 0
+
+    def _tail_options(self, *args: Any) -> list[tuple[float, float]]:
+        type(self).searches += 1
+        return super()._tail_options(*args)
+
+
+def test_paper_stop_go_searches_for_a_corner_only_when_its_first_steps_are_blocked() -> None:
+    plans = _plans_alike(_CountingPaper(), _PaperWholeMatrix())
+    movers = sum(1 for p in plans for s in getattr(p, "steps", ()) if s != (0.0, 0.0))
+    fallbacks = sum(getattr(p, "fallbacks", 0) for p in plans)
+    # Every mover but those that fell back past their first steps, and every pass, skipped
+    # the search the reference ran for each of them.
+    assert 0 < _CountingPaper.searches < movers
+    assert fallbacks > 0
 
 
 @pytest.mark.parametrize("seed", range(4))
