@@ -70,11 +70,14 @@ def start_overlap(
     request: RoutingRequest, pos: np.ndarray, rad: np.ndarray, obstacles: np.ndarray
 ) -> str | None:
     """Why the request is infeasible at its start (two discs overlap), or ``None``."""
-    pairs = geometry.overlaps(pos, rad, tol=OVERLAP_TOL)
-    if len(pairs):
-        i, j = (int(v) for v in pairs[0])
-        return f"robots {request.agents[i].id} and {request.agents[j].id} overlap at the start"
-    if len(obstacles):
+    if len(pos) > 1:  # one agent overlaps no other
+        pairs = geometry.overlaps(pos, rad, tol=OVERLAP_TOL)
+        if len(pairs):
+            i, j = (int(v) for v in pairs[0])
+            return f"robots {request.agents[i].id} and {request.agents[j].id} overlap at the start"
+    if len(obstacles) and not _clearly_off_obstacles(
+        pos.tolist(), rad.tolist(), obstacles.tolist()
+    ):
         gap = pos[:, None, :] - obstacles[None, :, :2]
         distance = np.sqrt(np.einsum("ijk,ijk->ij", gap, gap))
         hit = distance < rad[:, None] + obstacles[None, :, 2] - OVERLAP_TOL
@@ -86,6 +89,21 @@ def start_overlap(
                 f"(at ({x:g}, {y:g}), radius {r:g}) at the start"
             )
     return None
+
+
+def _clearly_off_obstacles(
+    pos: list[list[float]], rad: list[float], obstacles: list[list[float]]
+) -> bool:
+    """Whether every agent is farther from every obstacle than ``r + R − OVERLAP_TOL`` by a
+    margin (relative 1e-12) that no rounding of :func:`start_overlap`'s numpy test can close:
+    then that test finds no overlap; an agent near the limit is left to it."""
+    for (x, y), r in zip(pos, rad, strict=True):
+        for ox, oy, orad in obstacles:
+            dx, dy = x - ox, y - oy
+            limit = r + orad - OVERLAP_TOL
+            if limit > 0.0 and not dx * dx + dy * dy > (limit * (1.0 + 1e-12)) ** 2:
+                return False
+    return True
 
 
 def geodesic_target(

@@ -180,7 +180,7 @@ class PaperStopGo:
         heading = math.atan2(float(to_goal[1]), float(to_goal[0]))
         straight = to_goal / distance * min(step, distance)
         # The closest other member of the set (agents and the static discs handed along).
-        others = np.concatenate((np.delete(pos, k, axis=0), obstacles[:, :2]))
+        others = np.concatenate((pos[:k], pos[k + 1 :], obstacles[:, :2]))
         turned = False
         first = straight
         if len(others):

@@ -326,3 +326,33 @@ def test_clearly_off_segment_is_only_said_of_discs_the_exact_test_finds_off(seed
             said += 1
             assert np.all(geometry.segment_distances(a, b, centers)[0] >= limits)
     assert said > 30  # the quick answer was given
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_clearly_off_obstacles_is_only_said_where_the_numpy_test_finds_no_overlap(
+    seed: int,
+) -> None:
+    # Agents at their limit from an obstacle, a hair either side of it, and far off.
+    rng = np.random.default_rng(seed)
+    said = hits = 0
+    for _ in range(2000):
+        n, m = int(rng.integers(1, 4)), int(rng.integers(1, 6))
+        pos = rng.uniform(0.0, 3000.0, size=(n, 2))
+        rad = rng.choice([5.0, 10.0], size=n)
+        obstacles = np.column_stack(
+            (rng.uniform(0.0, 3000.0, size=(m, 2)), rng.choice([10.0, 20.0], size=m))
+        )
+        for _ in range(int(rng.integers(0, 3))):
+            i, j = int(rng.integers(n)), int(rng.integers(m))
+            limit = rad[i] + obstacles[j, 2] - shared.OVERLAP_TOL
+            gap = limit * (1.0 + rng.choice([-1e-9, -1e-15, 0.0, 1e-15, 1e-9, 1e-3]))
+            angle = rng.uniform(0.0, 2.0 * np.pi)
+            pos[i] = obstacles[j, :2] + gap * np.array([math.cos(angle), math.sin(angle)])
+        gap = pos[:, None, :] - obstacles[None, :, :2]
+        distance = np.sqrt(np.einsum("ijk,ijk->ij", gap, gap))
+        hit = bool((distance < rad[:, None] + obstacles[None, :, 2] - shared.OVERLAP_TOL).any())
+        clear = shared._clearly_off_obstacles(pos.tolist(), rad.tolist(), obstacles.tolist())
+        assert not (clear and hit)
+        said += clear
+        hits += hit
+    assert said > 500 and hits > 100  # both answers were exercised
