@@ -116,3 +116,25 @@ def test_at_goal_on_python_floats_decides_as_on_numpy_scalars() -> None:
         assert got == bool(want)
         decided.append(got)
     assert any(decided) and not all(decided)
+
+
+def test_fitting_in_range_on_python_floats_answers_as_the_arrays() -> None:
+    """A few points whose bounding-box diagonal is right at the smallest range, a hair
+    either side of it, and far from it: the lists answer as the arrays, to the bit."""
+    from sass_bt.comm.graph import _fits_in_range, _fits_in_range_lists
+
+    rng = np.random.default_rng(3)
+    answers = []
+    for _ in range(3000):
+        n = int(rng.integers(2, 33))
+        points = rng.uniform(0.0, 1000.0, (n, 2)) * rng.choice([1e-3, 0.1, 1.0])
+        span = points.max(axis=0) - points.min(axis=0)
+        diagonal = float(np.sqrt((span**2).sum()))
+        ranges = rng.uniform(1.0, 2.0, n) * diagonal
+        ranges[int(rng.integers(n))] = diagonal * float(
+            rng.choice([1.0, 1.0 - 1e-16, 1.0 + 1e-16, np.nextafter(1.0, 0.0), 0.5, 2.0])
+        )
+        want = _fits_in_range(points, ranges)
+        assert _fits_in_range_lists(points.tolist(), ranges.tolist()) is want
+        answers.append(want)
+    assert 100 < sum(answers) < len(answers) - 100  # both answers, many right at the limit

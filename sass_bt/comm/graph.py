@@ -8,6 +8,7 @@ exposed here as the reference the DCM tests compare against.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Hashable, Sequence
 from typing import TYPE_CHECKING
 
@@ -78,6 +79,20 @@ def _fits_in_range(points: NDArray[np.float64], radii: NDArray[np.float64]) -> b
     """
     span = points.max(axis=0) - points.min(axis=0)
     return bool(np.sqrt((span**2).sum()) <= radii.min())
+
+
+def _fits_in_range_lists(points: list[list[float]], radii: list[float]) -> bool:
+    """:func:`_fits_in_range` on Python floats, for a few points: the same subtractions,
+    squares, sum and square root in the same order (numpy squares an array ``** 2`` as
+    ``x * x``), so the same answer to the bit, without numpy's cost per call."""
+    xs = [p[0] for p in points]
+    ys = [p[1] for p in points]
+    sx, sy = max(xs) - min(xs), max(ys) - min(ys)
+    return math.sqrt(sx * sx + sy * sy) <= min(radii)
+
+
+_FEW_POINTS = 32
+"""Up to this many points, :func:`_fits_in_range_lists` answers faster than the arrays."""
 
 
 def _complete_graph(n: int) -> sparse.csr_array:

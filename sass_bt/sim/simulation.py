@@ -518,18 +518,30 @@ class Simulation:
 
     def _notice_rejoins(self) -> None:
         """Partitions that meet again reconcile: a merge of communication components."""
-        from ..comm.graph import _fits_in_range, components, unit_disk_graph
+        from ..comm.graph import (
+            _FEW_POINTS,
+            _fits_in_range,
+            _fits_in_range_lists,
+            components,
+            unit_disk_graph,
+        )
 
         w = self.world
         alive = np.flatnonzero(w.alive)
         if len(alive) < 2:
             return
         pos, ranges = w.position[alive], w.comm_range[alive]
-        if _fits_in_range(pos, ranges):  # everyone hears everyone: one component, no graph
+        fits = (
+            _fits_in_range_lists(pos.tolist(), ranges.tolist())
+            if len(alive) <= _FEW_POINTS
+            else _fits_in_range(pos, ranges)
+        )
+        if fits:  # everyone hears everyone: one component, no graph
             labels = np.zeros(len(alive), dtype=np.int32)
+            count = 1
         else:
             labels = components(unit_disk_graph(pos, ranges))
-        count = int(labels.max()) + 1 if len(labels) else 0
+            count = int(labels.max()) + 1
         if 0 < count < self._components and self._components != 1 << 30:
             # Reconcile only where robots that now hear each other act on different plans.
             for label in range(count):
