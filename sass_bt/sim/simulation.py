@@ -144,11 +144,15 @@ class StallWatch:
     def stalled(self) -> bool:
         w = self.world
         moved = False
-        changed = ~np.all((w.goal == self.goal) | (np.isnan(w.goal) & np.isnan(self.goal)), axis=1)
-        if changed.any():
-            self.goal[changed] = w.goal[changed]
-            self.best[changed] = np.inf
-            moved = True
+        # The same bytes are the same goals (a restart sets new ones): the test by value
+        # (NaN for none, -0.0 as 0.0) only when some byte differs.
+        if w.goal.tobytes() != self.goal.tobytes():
+            same = (w.goal == self.goal) | (np.isnan(w.goal) & np.isnan(self.goal))
+            changed = ~np.all(same, axis=1)
+            if changed.any():
+                self.goal[changed] = w.goal[changed]
+                self.best[changed] = np.inf
+                moved = True
         gap = np.hypot(*(w.position - w.goal).T)
         better = w.alive & ~np.isnan(gap) & (gap < self.best - self.NEAR)
         if better.any():
