@@ -520,25 +520,9 @@ def _few_rectangle_pairs(
         xs.append(x)
         ys.append(y)
         reach.append(rr)
-    if max(xs) - min(xs) < max(ys) - min(ys):
-        xs, ys = ys, xs  # sweep along the wider spread: fewer pairs in its window
-    widest = max(reach) * _FAR
-    order = sorted(range(n), key=xs.__getitem__)
-    near: list[tuple[int, int]] = []
-    for k, i in enumerate(order):
-        xi, yi, ri = xs[i], ys[i], reach[i]
-        wide = ri * _FAR + widest  # no pair farther apart on the axis is within reach
-        for j in order[k + 1 :]:
-            dx = xs[j] - xi
-            if dx > wide:
-                break
-            dy = ys[j] - yi
-            s = ri + reach[j]
-            if not dx * dx + dy * dy > s * s * _FAR:
-                near.append((i, j) if i < j else (j, i))
+    near = reach_pairs(xs, ys, reach)
     if not near:
         return []
-    near.sort()
     rects = {k: _exact_rectangle(pos[k], step[k], rad[k]) for k in {k for ab in near for k in ab}}
     pairs: list[tuple[int, int]] = []
     for a, b in near:
@@ -557,6 +541,33 @@ def _few_rectangle_pairs(
         else:
             pairs.append((a, b))
     return pairs
+
+
+def reach_pairs(xs: list[float], ys: list[float], reach: list[float]) -> list[tuple[int, int]]:
+    """Pairs ``i < j``, sorted, whose points ``(xs, ys)`` are not farther apart than
+    ``reach[i] + reach[j]`` by a relative margin of 1e-12: every pair within that sum is
+    among them (``reach`` may be a few ulps off, positive and finite, points finite).
+
+    A sweep along the wider axis: most pairs of a fleet are never looked at.
+    """
+    if max(xs) - min(xs) < max(ys) - min(ys):
+        xs, ys = ys, xs
+    widest = max(reach) * _FAR
+    order = sorted(range(len(xs)), key=xs.__getitem__)
+    near: list[tuple[int, int]] = []
+    for k, i in enumerate(order):
+        xi, yi, ri = xs[i], ys[i], reach[i]
+        wide = ri * _FAR + widest  # no pair farther apart on the axis is within reach
+        for j in order[k + 1 :]:
+            dx = xs[j] - xi
+            if dx > wide:
+                break
+            dy = ys[j] - yi
+            s = ri + reach[j]
+            if not dx * dx + dy * dy > s * s * _FAR:
+                near.append((i, j) if i < j else (j, i))
+    near.sort()
+    return near
 
 
 def _within_reach(dx: float, dy: float, half_a: Sequence[float], half_b: Sequence[float]) -> bool:

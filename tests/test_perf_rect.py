@@ -177,3 +177,59 @@ def test_hypot_of_two_floats_is_its_elementwise_value_on_an_array() -> None:
     y = rng.normal(size=5000) * rng.choice([0.0, 1e-3, 1.0, 10.0, 1e3], 5000)
     whole = np.hypot(x, y).tolist()
     assert [float(np.hypot(a, b)) for a, b in zip(x.tolist(), y.tolist(), strict=True)] == whole
+
+
+def _proposals(rng: np.random.Generator, n: int) -> tuple:
+    """Route proposals ``(datum, position, step, goal, blocked)`` as a robot posts them."""
+    from sass_bt.planning.api import RobotInfo
+
+    pos, step, rad = _random_crowd(rng, n)
+    if n >= 2 and rng.random() < 0.3:
+        # Two robots heading for each other that close to a hair of touching: 2r + margin
+        # plus both steps apart, nudged by a few ulps to a few 1e-9 either way.
+        gap = 2 * rad[0] + negotiation.ROUTE_MARGIN + 20.0
+        pos[1] = pos[0] + (gap * (1.0 + float(rng.choice([-1e-9, -4e-16, 0.0, 4e-16, 1e-9]))), 0)
+        step[0], step[1], rad[1] = (10.0, 0.0), (-10.0, 0.0), rad[0]
+    return tuple(
+        (RobotInfo(k + 1, (x, y), 50.0, radius=r), (x, y), (sx, sy), (0.0, 0.0), False)
+        for k, ((x, y), (sx, sy), r) in enumerate(
+            zip(pos.tolist(), step.tolist(), rad.tolist(), strict=True)
+        )
+    )
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_board_pairs_are_the_potential_conflicts_to_the_bit(seed: int) -> None:
+    from sass_bt import geometry
+    from sass_bt.behaviours import operations
+
+    rng = np.random.default_rng(200 + seed)
+    answers = []
+    for _ in range(300):
+        known = _proposals(rng, int(rng.integers(0, 41)))
+        want: list[tuple[int, int]] = []
+        if len(known) >= 2:
+            pos, step, rad = operations._arrays(known)
+            found = geometry.potential_conflicts(pos, step, rad, margin=negotiation.ROUTE_MARGIN)
+            want = [(known[a][0].id, known[b][0].id) for a, b in found.tolist()]
+        assert operations._pairs(known) == want
+        assert len(known) < 2 or operations._few_pairs(known) == want
+        answers.append(bool(want))
+    assert set(answers) == {True, False}
+
+
+def test_reach_pairs_hold_every_pair_within_reach_in_order() -> None:
+    rng = np.random.default_rng(5)
+    for _ in range(300):
+        n = int(rng.integers(1, 30))
+        pts = rng.uniform(0.0, float(rng.choice([10.0, 100.0, 1000.0])), (n, 2))
+        reach = rng.uniform(0.5, 20.0, n)
+        d = np.hypot(*(pts[None, :, :] - pts[:, None, :]).transpose(2, 0, 1))
+        inside = [
+            (i, j) for i in range(n) for j in range(i + 1, n) if d[i, j] <= reach[i] + reach[j]
+        ]
+        got = negotiation.reach_pairs(pts[:, 0].tolist(), pts[:, 1].tolist(), reach.tolist())
+        assert got == sorted(got) and len(set(got)) == len(got)
+        assert set(inside) <= set(got)
+        # Beyond the relative margin of 1e-12 no pair is kept.
+        assert all(d[i, j] <= (reach[i] + reach[j]) * (1 + 1e-9) for i, j in got)

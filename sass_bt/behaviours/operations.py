@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import operator
 from typing import Any
 
@@ -13,6 +14,7 @@ from .. import formation, geometry
 from ..negotiation import (
     ROUTE_MARGIN,
     ranking_digest,
+    reach_pairs,
     rectangle_conflict_lists,
     routing_conflict_sets,
     sort_queue,
@@ -474,9 +476,39 @@ def _arrays(known: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def _pairs(known: tuple) -> list[tuple[int, int]]:
     if len(known) < 2:
         return []
+    if len(known) <= _BOARD_SCAN:
+        few = _few_pairs(known)
+        if few is not None:
+            return few
     pairs = geometry.potential_conflicts(*_arrays(known), margin=ROUTE_MARGIN)
     ids = [p[0].id for p in known]
     return [(ids[a], ids[b]) for a, b in pairs.tolist()]
+
+
+def _few_pairs(known: tuple) -> list[tuple[int, int]] | None:
+    """``geometry.potential_conflicts`` of a few proposals on Python floats, as robot ids.
+
+    A sweep keeps every pair that starts within ``r_i + r_j + ROUTE_MARGIN`` plus both
+    step lengths (the most two straight steps can close) plus a slack of 1e-9 of the
+    coordinates' size, which no rounding can close; each is decided as the array path
+    decides it (``geometry._swept_gap``: its operations in its order). ``None``: data the
+    sweep cannot vouch for (coordinates beyond 1e6, reaches out of range, not a number).
+    """
+    xs = [p[1][0] for p in known]
+    ys = [p[1][1] for p in known]
+    size = max(max(xs), -min(xs), max(ys), -min(ys))
+    slack = ROUTE_MARGIN + 1e-9 * (1.0 + size)
+    reach = [p[0].radius + math.sqrt(p[2][0] * p[2][0] + p[2][1] * p[2][1]) + slack for p in known]
+    finite = math.isfinite(sum(xs) + sum(ys) + size + sum(reach))
+    if not (finite and size < 1e6 and min(reach) > 1e-100 and max(reach) < 1e100):
+        return None
+    pairs = []
+    for a, b in reach_pairs(xs, ys, reach):
+        (da, (pax, pay), (sax, say), *_), (db, (pbx, pby), (sbx, sby), *_) = known[a], known[b]
+        gap = geometry._swept_gap(pax, pay, sax, say, pbx, pby, sbx, sby)
+        if gap < da.radius + db.radius + ROUTE_MARGIN:
+            pairs.append((da.id, db.id))
+    return pairs
 
 
 def _broadcast(io: Any) -> bool:
