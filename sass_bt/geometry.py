@@ -90,12 +90,64 @@ def _candidate_pairs(positions: FloatArray, reach: float) -> IntArray:
         return _empty_pairs()
     # Inflate the radius by a hair so that rounding never prunes a pair on the boundary.
     radius = reach * (1.0 + 1e-9) + 1e-9
+    if len(positions) <= _FEW_PAIRS:
+        near = _near_pairs(positions.tolist(), radius)
+        if near is not None:
+            return np.array(near, dtype=np.intp).reshape(-1, 2)
+    return _kd_pairs(positions, radius)
+
+
+def _kd_pairs(positions: FloatArray, radius: float) -> IntArray:
+    """Pairs ``i < j`` within ``radius`` by a k-d tree, sorted lexicographically."""
     pairs = cKDTree(positions).query_pairs(r=radius, output_type="ndarray")
     if len(pairs) == 0:
         return _empty_pairs()
     pairs = np.sort(pairs.astype(np.intp), axis=1)
     order = np.lexsort((pairs[:, 1], pairs[:, 0]))
     return pairs[order]
+
+
+_FEW_PAIRS = 48
+"""Up to this many points, :func:`_candidate_pairs` sweeps on Python floats (a k-d tree's
+build and the sorts cost more than the pairs themselves)."""
+
+_BAND = 1e-10
+"""Relative width of the band around a radius where :func:`_near_pairs` is not sure."""
+
+
+def _near_pairs(points: list[list[float]], radius: float) -> list[tuple[int, int]] | None:
+    """:func:`_kd_pairs` on Python floats: a sweep along ``x``, then a sort.
+
+    A pair counts when its squared distance is below ``radius²`` by a relative margin
+    (``_BAND``), and not when above it by that margin or when its ``x`` gap alone exceeds
+    the radius by it; a k-d tree's rounding (a few ulps) cannot decide such pairs otherwise,
+    so the set is the tree's. ``None`` means a pair lies in the band (or a coordinate is not
+    finite, or the radius not positive): then the caller asks the tree.
+    """
+    if not (radius > 0.0 and math.isfinite(radius)):
+        return None
+    xs = [p[0] for p in points]
+    if not math.isfinite(sum(xs) + sum(p[1] for p in points)):
+        return None
+    far_x = radius * (1.0 + _BAND)
+    inner, outer = radius * radius * (1.0 - _BAND), radius * radius * (1.0 + _BAND)
+    order = sorted(range(len(points)), key=xs.__getitem__)
+    near: list[tuple[int, int]] = []
+    for a, i in enumerate(order):
+        xi, yi = points[i]
+        for j in order[a + 1 :]:
+            xj, yj = points[j]
+            dx = xj - xi
+            if dx > far_x:  # every later point lies farther along x still
+                break
+            dy = yj - yi
+            d2 = dx * dx + dy * dy
+            if d2 < inner:
+                near.append((i, j) if i < j else (j, i))
+            elif not d2 > outer:
+                return None
+    near.sort()
+    return near
 
 
 def candidate_pairs(positions: ArrayLike, reach: float) -> IntArray:
@@ -114,9 +166,54 @@ def potential_conflicts(
     """
     pos = _points(positions, "positions")
     stp = _points(steps, "steps")
-    rad = np.broadcast_to(np.asarray(radii, dtype=float), (len(pos),))
+    rad = _radii(radii, len(pos))
     if len(pos) < 2:
         return _empty_pairs()
+    if len(pos) <= _FEW_PAIRS:
+        pairs = _conflicts_few(pos.tolist(), stp.tolist(), rad.tolist(), margin)
+        if pairs is not None:
+            return np.array(pairs, dtype=np.intp).reshape(-1, 2)
+    return _potential_conflicts(pos, stp, rad, margin)
+
+
+def _radii(radii: ArrayLike, n: int) -> FloatArray:
+    """One radius per disc (``broadcast_to`` costs more than the rest for a few discs)."""
+    rad = np.asarray(radii, dtype=float)
+    return rad if rad.shape == (n,) else np.broadcast_to(rad, (n,))
+
+
+def _reach(stp: list[list[float]], rad: list[float], margin: float) -> float | None:
+    """The pruning reach of :func:`_potential_conflicts` on Python floats (``None``: a step
+    or a radius is not finite, where numpy's ``max`` and Python's could differ). The root of
+    the largest square is the largest root: ``sqrt`` is correctly rounded and monotone."""
+    squares = [dx * dx + dy * dy for dx, dy in stp]
+    if not math.isfinite(sum(squares) + sum(rad)):
+        return None
+    return 2.0 * max(rad) + 2.0 * math.sqrt(max(squares)) + margin
+
+
+def _conflicts_few(
+    pos: list[list[float]], stp: list[list[float]], rad: list[float], margin: float
+) -> list[tuple[int, int]] | None:
+    """:func:`_potential_conflicts` on Python floats, the same IEEE operations in the same
+    order pair by pair (``_swept_gap``); ``None`` when not sure (see :func:`_near_pairs`)."""
+    reach = _reach(stp, rad, margin)
+    if reach is None:
+        return None
+    near = _near_pairs(pos, reach * (1.0 + 1e-9) + 1e-9)
+    if near is None:
+        return None
+    return [
+        (i, j)
+        for i, j in near
+        if _swept_gap(*pos[i], *stp[i], *pos[j], *stp[j]) < rad[i] + rad[j] + margin
+    ]
+
+
+def _potential_conflicts(
+    pos: FloatArray, stp: FloatArray, rad: FloatArray, margin: float
+) -> IntArray:
+    """:func:`potential_conflicts` on arrays (a k-d tree for many discs)."""
     max_step = float(np.sqrt(np.einsum("ij,ij->i", stp, stp)).max())
     reach = 2.0 * float(rad.max()) + 2.0 * max_step + margin
     candidates = _candidate_pairs(pos, reach)
@@ -130,7 +227,7 @@ def potential_conflicts(
 def overlaps(positions: ArrayLike, radii: ArrayLike, tol: float = 1e-9) -> IntArray:
     """Pairs ``i < j`` that overlap now: centre distance ``< r_i + r_j − tol``."""
     pos = _points(positions, "positions")
-    rad = np.broadcast_to(np.asarray(radii, dtype=float), (len(pos),))
+    rad = _radii(radii, len(pos))
     if len(pos) < 2:
         return _empty_pairs()
     if len(pos) <= _FEW and _clearly_apart(pos.tolist(), rad.tolist(), tol):
@@ -201,10 +298,70 @@ def resolve_safety(
     """
     pos = _points(positions, "positions")
     stp = _points(steps, "steps").copy()
-    rad = np.broadcast_to(np.asarray(radii, dtype=float), (len(pos),))
+    rad = _radii(radii, len(pos))
     held = np.zeros(len(pos), dtype=bool)
     if len(pos) < 2:
         return stp, held
+    if len(pos) <= _FEW_PAIRS:
+        targets = _safety_holds(pos.tolist(), stp.tolist(), rad.tolist(), margin)
+        if targets is not None:
+            stp[targets] = 0.0
+            held[targets] = True
+            return stp, held
+    return _resolve_safety(pos, stp, rad, margin, held)
+
+
+def resolve_safety_floats(
+    positions: list[list[float]], steps: list[list[float]], radii: list[float]
+) -> tuple[list[list[float]], list[int]]:
+    """:func:`resolve_safety` (``margin = 0``) for callers that hold Python floats: the new
+    steps and the robots held, in index order; to the bit what the arrays give."""
+    targets = _safety_holds(positions, steps, radii, 0.0) if len(positions) >= 2 else []
+    if targets is None:
+        array, held = resolve_safety(positions, steps, radii)
+        return array.tolist(), np.flatnonzero(held).tolist()
+    if not targets:
+        return steps, targets
+    stp = [list(d) for d in steps]
+    for k in targets:
+        stp[k] = [0.0, 0.0]
+    return stp, targets
+
+
+def _safety_holds(
+    pos: list[list[float]], stp: list[list[float]], rad: list[float], margin: float
+) -> list[int] | None:
+    """The robots :func:`_resolve_safety` holds, sorted, on Python floats (the same IEEE
+    operations pair by pair); ``None`` when not sure (see :func:`_near_pairs`)."""
+    reach = _reach(stp, rad, margin)
+    if reach is None:
+        return None
+    near = _near_pairs(pos, reach * (1.0 + 1e-9) + 1e-9)
+    if near is None:
+        return None
+    limits = [rad[i] + rad[j] + margin for i, j in near]
+    steps = [[float(dx), float(dy)] for dx, dy in stp]
+    held: set[int] = set()
+    while near:
+        moving = [dx != 0.0 or dy != 0.0 for dx, dy in steps]
+        targets = set()
+        for (i, j), limit in zip(near, limits, strict=True):
+            if _swept_gap(*pos[i], *steps[i], *pos[j], *steps[j]) < limit:
+                target = j if moving[j] else i
+                if moving[target]:
+                    targets.add(target)
+        if not targets:
+            break
+        for k in targets:
+            steps[k] = [0.0, 0.0]
+        held |= targets
+    return sorted(held)
+
+
+def _resolve_safety(
+    pos: FloatArray, stp: FloatArray, rad: FloatArray, margin: float, held: NDArray[np.bool_]
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """:func:`resolve_safety` on arrays (a k-d tree for many robots); edits ``stp``, ``held``."""
     max_step = float(np.sqrt(np.einsum("ij,ij->i", stp, stp)).max())
     candidates = _candidate_pairs(pos, 2.0 * float(rad.max()) + 2.0 * max_step + margin)
     limit = rad[candidates[:, 0]] + rad[candidates[:, 1]] + margin

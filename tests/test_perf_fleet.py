@@ -1,0 +1,116 @@
+"""The small-fleet Python-float paths of the geometry answer to the bit what the numpy
+formulations they stand in for answer (kept as the path for many robots)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from sass_bt import geometry
+
+
+def _same(a: np.ndarray, b: np.ndarray) -> bool:
+    """Equal to the bit: dtype, shape, values (NaN where NaN) and the signs of zeros."""
+    if a.dtype != b.dtype or a.shape != b.shape:
+        return False
+    if a.dtype.kind != "f":
+        return bool(np.array_equal(a, b))
+    return bool(
+        np.array_equal(a, b, equal_nan=True) and np.array_equal(np.signbit(a), np.signbit(b))
+    )
+
+
+def _crowd(rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Positions, steps and radii of ``n`` discs: spread or crowded, on a coarse lattice
+    (pairs exactly at a limit) or not, with coincident rows, zero steps and equal radii."""
+    size = rng.choice([30.0, 120.0, 600.0])
+    pos = rng.uniform(0.0, size, (n, 2))
+    if rng.random() < 0.4:
+        pos = np.round(pos / 5.0) * 5.0  # many distances exactly 5, 10, ...
+    if n >= 2 and rng.random() < 0.3:
+        pos[rng.integers(n)] = pos[rng.integers(n)]  # coincident discs
+    stp = rng.normal(0.0, rng.choice([0.5, 4.0, 12.0]), (n, 2))
+    stp[rng.random(n) < 0.3] = 0.0
+    if rng.random() < 0.3:
+        stp = np.round(stp)
+    rad = np.full(n, 5.0) if rng.random() < 0.5 else rng.choice([2.5, 5.0, 7.5], n)
+    return pos, stp, rad
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_candidate_pairs_of_a_few_points_are_the_k_d_trees(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    unsure = 0
+    for _ in range(150):
+        n = int(rng.integers(0, geometry._FEW_PAIRS + 1))
+        pos, _, _ = _crowd(rng, n)
+        reach = float(rng.choice([0.0, 5.0, 10.0, 20.0 * (1.0 - 1e-9) - 1e-9, rng.uniform(0, 50)]))
+        got = geometry._candidate_pairs(pos, reach)
+        radius = reach * (1.0 + 1e-9) + 1e-9
+        want = geometry._kd_pairs(pos, radius) if n >= 2 else geometry._empty_pairs()
+        assert _same(got, want)
+        unsure += n >= 2 and geometry._near_pairs(pos.tolist(), radius) is None
+    assert unsure > 0, "some pairs must lie in the band, where the tree decides"
+
+
+def test_a_pair_on_the_radius_is_left_to_the_tree() -> None:
+    points = [[0.0, 0.0], [3.0, 4.0]]
+    assert geometry._near_pairs(points, 5.0) is None
+    assert geometry._near_pairs(points, 5.001) == [(0, 1)]
+    assert geometry._near_pairs(points, 4.999) == []
+    assert geometry._near_pairs([[0.0, 0.0], [np.nan, 1.0]], 5.0) is None
+    assert geometry._near_pairs(points, 0.0) is None
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_potential_conflicts_of_a_few_discs_are_the_arrays(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    found = 0
+    for _ in range(150):
+        n = int(rng.integers(0, geometry._FEW_PAIRS + 1))
+        pos, stp, rad = _crowd(rng, n)
+        margin = float(rng.choice([0.0, 1e-6, 2.0]))
+        radii: Any = rad if rng.random() < 0.7 else float(rad[0]) if n else 5.0
+        got = geometry.potential_conflicts(pos, stp, radii, margin)
+        if n >= 2:
+            each = np.broadcast_to(np.asarray(radii, dtype=float), (n,))
+            want = geometry._potential_conflicts(pos, stp, each, margin)
+        else:
+            want = geometry._empty_pairs()
+        assert _same(got, want)
+        found += len(got)
+    assert found > 0
+
+
+def test_discs_exactly_at_the_limit_do_not_conflict() -> None:
+    pos = np.array([[0.0, 0.0], [10.0, 0.0], [20.0, 0.0 + 1e-12]])
+    stp = np.zeros((3, 2))
+    assert geometry.potential_conflicts(pos, stp, 5.0).tolist() == []
+    assert geometry.potential_conflicts(pos, stp, 5.0, 1e-9).tolist() == [[0, 1], [1, 2]]
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_safety_guard_of_a_few_robots_holds_what_the_arrays_hold(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    holds = 0
+    for _ in range(150):
+        n = int(rng.integers(0, geometry._FEW_PAIRS + 1))
+        pos, stp, rad = _crowd(rng, n)
+        margin = float(rng.choice([0.0, 1e-6]))
+        got_steps, got_held = geometry.resolve_safety(pos, stp, rad, margin=margin)
+        held = np.zeros(n, dtype=bool)
+        if n >= 2:
+            want_steps, want_held = geometry._resolve_safety(pos, stp.copy(), rad, margin, held)
+        else:
+            want_steps, want_held = stp.copy(), held
+        assert _same(got_steps, want_steps) and _same(got_held, want_held)
+        if margin == 0.0:
+            steps, held_ids = geometry.resolve_safety_floats(
+                pos.tolist(), stp.tolist(), rad.tolist()
+            )
+            assert _same(np.array(steps, dtype=float).reshape(-1, 2), want_steps)
+            assert held_ids == np.flatnonzero(want_held).tolist()
+        holds += int(got_held.sum())
+    assert holds > 0, "the crowds must make the guard hold robots"
