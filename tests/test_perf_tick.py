@@ -138,3 +138,33 @@ def test_fitting_in_range_on_python_floats_answers_as_the_arrays() -> None:
         assert _fits_in_range_lists(points.tolist(), ranges.tolist()) is want
         answers.append(want)
     assert 100 < sum(answers) < len(answers) - 100  # both answers, many right at the limit
+
+
+def test_static_discs_asked_inside_rounds_equal_a_scan_of_every_disc() -> None:
+    """Inside a round of tree ticks the routing marks and deaths are checked once: every
+    answer the trees get, from the first round of a tick to the last, is a full scan's."""
+    sim = Simulation(load_scenario(ROOT / "scenarios" / "static.yaml"))
+    w = sim.world
+    asked = sim.static_near
+    calls = 0
+
+    def scanned(points: tuple, reach: float, exclude: int = -1) -> tuple:
+        nonlocal calls
+        got = asked(points, reach, exclude)
+        if exclude >= 0 and sim.routing[exclude] and w.alive[exclude]:
+            exclude = -1
+        want = tuple(
+            (float(w.position[j, 0]), float(w.position[j, 1]), float(w.radius[j]))
+            for j in range(w.n)
+            if j != exclude
+            and not (sim.routing[j] and w.alive[j])
+            and any(np.hypot(*(w.position[j] - np.array(p))) <= reach for p in points)
+        )
+        assert got == want
+        calls += 1
+        return got
+
+    sim.static_near = scanned  # type: ignore[method-assign]
+    for _ in range(60):
+        sim.step()
+    assert calls > 200 and sim.routing.any()

@@ -223,6 +223,8 @@ class Simulation:
         self._memo_state: tuple[bytes, bytes] = (b"", b"")
         self._static: list[bool] = []
         """Per robot: a static disc (not routing, or dead) under ``_memo_state``."""
+        self._marks_hold = False
+        """Inside a round of tree ticks, when routing marks and deaths cannot change."""
         self._at_position: dict[tuple[float, ...], int] = {}
         self._discs: list[tuple[float, float, float]] = []
         self.plan_of: dict[int, int] = {}
@@ -316,16 +318,11 @@ class Simulation:
         per tick for the whole fleet (one k-d query); a point that is a robot's position
         reads its row, any other point is queried alone.
         """
-        w = self.world
         rows = self._near_rows(reach)
-        routing = self.routing
-        if exclude >= 0 and routing[exclude] and w.alive[exclude]:
+        if not self._marks_hold:
+            self._check_marks()
+        if exclude >= 0 and not self._static[exclude]:
             exclude = -1  # a routing robot is no static disc: excluding it changes nothing
-        state = (routing.tobytes(), w.alive.tobytes())
-        if state != self._memo_state:  # a mark or a death since: the answers may differ
-            self._memo_state = state
-            self._static_memo.clear()
-            self._static = (~routing | ~w.alive).tolist()
         memo_key = (points, reach, exclude)
         hit = self._static_memo.get(memo_key)
         if hit is not None:
@@ -343,6 +340,15 @@ class Simulation:
             near = tuple(discs[j] for j in sorted(found) if static[j] and j != exclude)
         self._static_memo[memo_key] = near
         return near
+
+    def _check_marks(self) -> None:
+        """Drop :meth:`static_near`'s answers after a routing mark or a death."""
+        w = self.world
+        state = (self.routing.tobytes(), w.alive.tobytes())
+        if state != self._memo_state:  # a mark or a death since: the answers may differ
+            self._memo_state = state
+            self._static_memo.clear()
+            self._static = (~self.routing | ~w.alive).tolist()
 
     def _kdtree_now(self) -> cKDTree:
         self._refresh_near()
@@ -435,11 +441,18 @@ class Simulation:
     def tick_trees(self, robots: list[int]) -> None:
         """One deliberation round of the trees of robot indices ``robots``."""
         storage, tick = self._storage, self.world.tick
-        for k in robots:
-            io = self.robots[k]
-            io.wants_round = False
-            io.asleep = False
-            self.behaviour_trees[k].tick()
+        # Routing marks and deaths change only between rounds (marks below, deaths when the
+        # radio charges its exchanges or the world moves): checked once for the whole round.
+        self._check_marks()
+        self._marks_hold = True
+        try:
+            for k in robots:
+                io = self.robots[k]
+                io.wants_round = False
+                io.asleep = False
+                self.behaviour_trees[k].tick()
+        finally:
+            self._marks_hold = False
         # A robot that offered a route this tick is no static obstacle to the others.
         for k in robots:
             if storage.get(self._routing_key[k]) == tick:
