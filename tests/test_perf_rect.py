@@ -233,3 +233,34 @@ def test_reach_pairs_hold_every_pair_within_reach_in_order() -> None:
         assert set(inside) <= set(got)
         # Beyond the relative margin of 1e-12 no pair is kept.
         assert all(d[i, j] <= (reach[i] + reach[j]) * (1 + 1e-9) for i, j in got)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_boards_near_proposals_are_the_scans_in_order(seed: int) -> None:
+    from sass_bt.behaviours import operations
+
+    rng = np.random.default_rng(300 + seed)
+    kept = 0
+    for trial in range(150):
+        known = _proposals(rng, int(rng.integers(1, operations._BOARD_SCAN + 1)))
+        if trial % 3 == 0:  # on a grid: neighbours exactly ``near`` apart on an axis
+            known = tuple(
+                (p[0], (20.0 * (k % 5), 20.0 * (k // 5)), *p[2:]) for k, p in enumerate(known)
+            )
+        board = operations._RouteBoard(known, ())
+        for near in (0.0, 20.0, float(rng.uniform(10.0, 200.0))):
+            for p in known:
+                x, y = p[1]
+                mine = board.set_of.get(p[0].id, (p[0].id,))
+                want = tuple(
+                    q
+                    for q in known
+                    if abs(q[1][0] - x) <= near and abs(q[1][1] - y) <= near and q[0].id not in mine
+                )
+                assert board.others(x, y, mine, near) == want
+                kept += len(want)
+            # A point that is no proposal's position is scanned as before.
+            x, y = float(rng.uniform(0, 100)), float(rng.uniform(0, 100))
+            want = tuple(q for q in known if abs(q[1][0] - x) <= near and abs(q[1][1] - y) <= near)
+            assert board.others(x, y, (), near) == want
+    assert kept > 1000

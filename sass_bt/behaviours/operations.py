@@ -378,6 +378,8 @@ class _RouteBoard:
         self._tree: cKDTree | None = None
         self._row_at: dict[tuple[float, float], int] = {}
         self._rows: dict[float, Any] = {}
+        self._box_at: dict[tuple[float, float], int] | None = None
+        self._boxes: dict[float, list[list[int]] | None] = {}
 
     def conflict_set(self, me: int, mine_set: tuple[int, ...]) -> tuple:
         """The proposals of ``mine_set``; under broadcast, members of a set plan (the
@@ -406,16 +408,33 @@ class _RouteBoard:
         """Proposals outside ``mine_set`` whose robots stand within ``near`` of (x, y) on
         both axes, in robot-id order."""
         known = self.known
-        pool = (
-            known
-            if len(known) <= _BOARD_SCAN
-            else map(known.__getitem__, self._candidates(x, y, near))
-        )
+        if len(known) <= _BOARD_SCAN:
+            rows = self._box_rows(x, y, near)
+            if rows is not None:  # the very rows the scan below keeps, in order
+                return tuple(p for p in map(known.__getitem__, rows) if p[0].id not in mine_set)
+            pool: Any = known
+        else:
+            pool = map(known.__getitem__, self._candidates(x, y, near))
         return tuple(
             p
             for p in pool
             if abs(p[1][0] - x) <= near and abs(p[1][1] - y) <= near and p[0].id not in mine_set
         )
+
+    def _box_rows(self, x: float, y: float, near: float) -> list[int] | None:
+        """Rows of the proposals within ``near`` of (x, y) on both axes, when (x, y) is a
+        proposal's own position (``None`` otherwise): the first question for a reach
+        answers it for every row at once (:func:`_box_neighbours`)."""
+        if self._box_at is None:
+            xy = [p[1] for p in self.known]
+            self._box_at = {(float(a), float(b)): i for i, (a, b) in enumerate(xy)}
+        row = self._box_at.get((x, y))
+        if row is None:
+            return None
+        table = self._boxes.get(near)
+        if table is None:
+            table = self._boxes[near] = _box_neighbours(self.known, near)
+        return None if table is None else table[row]
 
     def _candidates(self, x: float, y: float, near: float) -> list[int]:
         """Rows of the proposals within ``near`` (a hair more) of (x, y) on both axes.
@@ -443,6 +462,30 @@ class _RouteBoard:
 
 _BOARD_SCAN = 64
 """Up to this many proposals a scan finds the near ones faster than a k-d tree."""
+
+
+def _box_neighbours(known: tuple, near: float) -> list[list[int]] | None:
+    """For each proposal, the rows (ascending) of those within ``near`` of it on both
+    axes, by the scan's own test: ``abs`` of a difference is the same both ways round, so
+    each pair is tested once, in a sweep along x (sorted, the differences only grow).
+    ``None``: positions that are not all finite (they would not sort)."""
+    xs = [p[1][0] for p in known]
+    ys = [p[1][1] for p in known]
+    if not math.isfinite(sum(xs) + sum(ys)):
+        return None
+    rows: list[list[int]] = [[i] if near >= 0.0 else [] for i in range(len(known))]
+    order = sorted(range(len(known)), key=xs.__getitem__)
+    for k, i in enumerate(order):
+        xi, yi = xs[i], ys[i]
+        for j in order[k + 1 :]:
+            if abs(xs[j] - xi) > near:
+                break
+            if abs(ys[j] - yi) <= near:
+                rows[i].append(j)
+                rows[j].append(i)
+    for found in rows:
+        found.sort()
+    return rows
 
 
 def _route_board(io: Any, got: Any, broadcast: bool) -> _RouteBoard:
