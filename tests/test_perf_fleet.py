@@ -1,14 +1,20 @@
-"""The small-fleet Python-float paths of the geometry answer to the bit what the numpy
-formulations they stand in for answer (kept as the path for many robots)."""
+"""The small-fleet Python-float paths of the geometry and of the world's tick answer to the
+bit what the numpy formulations they stand in for answer (kept as the path for many robots)."""
 
 from __future__ import annotations
 
+import copy
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
 from sass_bt import geometry
+from sass_bt.scenario.schema import load_scenario
+from sass_bt.sim.world import World
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def _same(a: np.ndarray, b: np.ndarray) -> bool:
@@ -114,3 +120,68 @@ def test_the_safety_guard_of_a_few_robots_holds_what_the_arrays_hold(seed: int) 
             assert held_ids == np.flatnonzero(want_held).tolist()
         holds += int(got_held.sum())
     assert holds > 0, "the crowds must make the guard hold robots"
+
+
+def _random_world(rng: np.random.Generator, n: int) -> World:
+    world = World(load_scenario(ROOT / "scenarios" / "static.yaml"))
+    world.n = n
+    world.position = rng.uniform(0.0, 200.0, (n, 2))
+    if rng.random() < 0.4:
+        world.position = np.round(world.position / 10.0) * 10.0
+    if n >= 2 and rng.random() < 0.3:
+        world.position[1] = world.position[0]  # duplicated rows
+    world.radius = rng.choice([5.0, 10.0], n)
+    world.step_length = rng.choice([5.0, 10.0], n)
+    world.battery = rng.choice([100.0, 50.0, 0.01, 0.001, 0.0], n)
+    world.alive = rng.random(n) > 0.15  # dead robots
+    world.died_at = np.full(n, -1, dtype=np.int64)
+    world.goal = np.where(rng.random((n, 1)) < 0.6, rng.uniform(0.0, 200.0, (n, 2)), np.nan)
+    on = rng.random(n) < 0.3
+    world.goal[on] = world.position[on]  # robots on their goals
+    world.seated = rng.random(n) < 0.2
+    world.charging = rng.random(n) < 0.2
+    world.stalled = rng.integers(0, 5, n)
+    world.ledger = type(world.ledger).zeros(n)
+    world.ledger.distance = rng.uniform(0.0, 9.0, n)
+    world.last_step = np.zeros((n, 2))
+    return world
+
+
+def _state(world: World) -> dict[str, Any]:
+    out: dict[str, Any] = {"safety_holds": world.safety_holds}
+    out |= {k: v.copy() for k, v in vars(world).items() if isinstance(v, np.ndarray)}
+    out |= {f"ledger.{k}": v.copy() for k, v in vars(world.ledger).items()}
+    return out
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_small_worlds_tick_on_floats_is_the_tick_on_arrays(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    deaths = holds = charged = 0
+    for _ in range(100):
+        n = int(rng.integers(1, 30))
+        world = _random_world(rng, n)
+        commands = rng.normal(0.0, 6.0, (n, 2)) * (rng.random((n, 1)) < 0.7)
+        commands[rng.random(n) < 0.2] *= 10.0  # too long: cut to a step
+        fast, slow = copy.deepcopy(world), copy.deepcopy(world)
+        assert _same(fast._execute_floats(commands.copy()), slow._execute_arrays(commands.copy()))
+        a, b = _state(fast), _state(slow)
+        assert a.keys() == b.keys()
+        for key in a:
+            assert _same(np.asarray(a[key]), np.asarray(b[key])), key
+        deaths += int(np.count_nonzero(world.alive & ~slow.alive))
+        holds += slow.safety_holds
+        charged += int(np.count_nonzero(slow.ledger.charged))
+    assert deaths and holds and charged
+
+
+def test_a_goal_with_one_missing_coordinate_takes_the_arrays() -> None:
+    rng = np.random.default_rng(7)
+    world = _random_world(rng, 6)
+    world.goal[2] = (np.nan, 40.0)
+    world.goal[3] = (np.inf, 40.0)
+    commands = rng.normal(0.0, 3.0, (6, 2))
+    fast, slow = copy.deepcopy(world), copy.deepcopy(world)
+    with np.errstate(over="ignore"):  # the infinite goal is "short" by the largest float
+        assert _same(fast.execute(commands.copy()), slow._execute_arrays(commands.copy()))
+    assert _same(fast.stalled, slow.stalled) and _same(fast.battery, slow.battery)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import math
 from typing import Any
 
 import numpy as np
@@ -204,6 +205,12 @@ class World:
         The guard is the safety need acting below every plan: a step that would bring two
         discs into contact is replaced by a stop. Returns the executed steps.
         """
+        if self.n <= _FEW_ROBOTS and commands.dtype == np.float64 and _goals_whole(self.goal):
+            return self._execute_floats(commands)
+        return self._execute_arrays(commands)
+
+    def _execute_arrays(self, commands: np.ndarray) -> np.ndarray:
+        """:meth:`execute` on arrays (for many robots)."""
         steps = np.where(self.alive[:, None], commands, 0.0)
         lengths = np.linalg.norm(steps, axis=1)
         too_long = lengths > self.step_length + 1e-9
@@ -239,3 +246,98 @@ class World:
         self.seated &= ~moving & ~has_goal
         self.stalled = np.where(off_goal & ~moving & self.alive, self.stalled + 1, 0)
         return steps
+
+    def _execute_floats(self, commands: np.ndarray) -> np.ndarray:
+        """:meth:`_execute_arrays` robot by robot on Python floats, without numpy's cost per
+        call on a few rows: the same IEEE operations in the same order (``norm`` of a row is
+        ``sqrt(x*x + y*y)``, ``np.minimum(a, b)`` is ``a if a < b or a != a else b``)."""
+        led, costs = self.ledger, self.costs
+        alive, limit = self.alive.tolist(), self.step_length.tolist()
+        steps: list[list[float]] = []
+        for (x, y), live, most in zip(commands.tolist(), alive, limit, strict=True):
+            if not live:
+                x, y = 0.0, 0.0
+            else:
+                length = math.sqrt(x * x + y * y)
+                if length > most + 1e-9:
+                    scale = most / length
+                    x, y = x * scale, y * scale
+            steps.append([x, y])
+        position = self.position.tolist()
+        steps, held = geometry.resolve_safety_floats(position, steps, self.radius.tolist())
+        self.safety_holds += len(held)
+        goal, seated = self.goal.tolist(), self.seated.tolist()
+        battery, distance = self.battery.tolist(), led.distance.tolist()
+        held_ticks, stalled = led.held_ticks.tolist(), self.stalled.tolist()
+        # The four books a standing or moving robot pays into, as in _execute_arrays.
+        arrays = (led.move, led.held, led.performing, led.idle)
+        books = [b.tolist() for b in arrays]
+        fees = (0.0, float(costs.idle), float(costs.performing), float(costs.idle))
+        move, dead = float(costs.move), list[int]()
+        moved, stuck = [False] * self.n, [False] * self.n
+        for k, ((px, py), (sx, sy), (gx, gy)) in enumerate(zip(position, steps, goal, strict=True)):
+            px, py = px + sx, py + sy
+            position[k] = [px, py]
+            dist = math.sqrt(sx * sx + sy * sy)
+            distance[k] += dist
+            moved[k] = moving = dist > 0
+            has_goal = gx == gx
+            off = False
+            if has_goal:
+                dx, dy = px - gx, py - gy
+                off = math.sqrt(dx * dx + dy * dy) > 1e-6
+            stuck[k] = off and not moving
+            if alive[k]:
+                if moving:
+                    book, amount = 0, move * dist / limit[k]
+                elif off:
+                    book, amount = 1, fees[1]
+                    held_ticks[k] += 1
+                else:
+                    book = 2 if has_goal or seated[k] else 3
+                    amount = fees[book]
+                left = battery[k]
+                paid = amount if amount < left or amount != amount else left
+                battery[k] = left - paid
+                books[book][k] += paid
+                if battery[k] <= 0.0:
+                    dead.append(k)
+            seated[k] = seated[k] and not moving and not has_goal
+        for k in dead:
+            battery[k] = 0.0
+        self.position[:] = position
+        self.battery[:] = battery
+        led.distance[:] = distance
+        led.held_ticks[:] = held_ticks
+        for array, book in zip(arrays, books, strict=True):
+            array[:] = book
+        for k in dead:
+            self.kill(k)
+        alive = self.alive.tolist()
+        if self.charging.any():
+            for k in np.flatnonzero(self.charging).tolist():
+                if alive[k] and not moved[k]:
+                    gain = min(self.costs.charge_rate, 100.0 - self.battery[k])
+                    self.battery[k] += gain
+                    self.ledger.charged[k] += gain
+            self.charging[:] = False
+        self.last_step = np.array(steps, dtype=float).reshape(self.n, 2)
+        self.seated[:] = seated
+        self.stalled = np.array(
+            [c + 1 if s and a else 0 for c, s, a in zip(stalled, stuck, alive, strict=True)],
+            dtype=np.int64,
+        )
+        return self.last_step
+
+
+_FEW_ROBOTS = 48
+"""Up to this many robots, the world's tick runs on Python floats."""
+
+
+def _goals_whole(goal: np.ndarray) -> bool:
+    """Whether every goal row is finite or all NaN (no goal), where ``short_of_goal``'s
+    ``nan_to_num`` changes nothing that :meth:`World._execute_floats` reads."""
+    for gx, gy in goal.tolist():
+        if not (math.isfinite(gx) and math.isfinite(gy)) and not (gx != gx and gy != gy):
+            return False
+    return True
