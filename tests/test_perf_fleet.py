@@ -4,6 +4,7 @@ bit what the numpy formulations they stand in for answer (kept as the path for m
 from __future__ import annotations
 
 import copy
+import dataclasses
 from pathlib import Path
 from typing import Any
 
@@ -12,7 +13,7 @@ import pytest
 
 from sass_bt import geometry
 from sass_bt.scenario.schema import load_scenario
-from sass_bt.sim.world import World
+from sass_bt.sim.world import TaskStatus, World, _distinct
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -185,3 +186,39 @@ def test_a_goal_with_one_missing_coordinate_takes_the_arrays() -> None:
     with np.errstate(over="ignore"):  # the infinite goal is "short" by the largest float
         assert _same(fast.execute(commands.copy()), slow._execute_arrays(commands.copy()))
     assert _same(fast.stalled, slow.stalled) and _same(fast.battery, slow.battery)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_task_timers_of_a_small_world_on_floats_are_those_on_arrays(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    finished = 0
+    for _ in range(100):
+        n = int(rng.integers(1, 30))
+        world = _random_world(rng, n)
+        ids = [t.spec.id for t in world.tasks.values()]
+        world.assigned = rng.choice([0, *ids], n)
+        for t in world.tasks.values():
+            t.status = TaskStatus.ACTIVE if rng.random() < 0.8 else TaskStatus.PENDING
+            t.formed_ticks = int(rng.integers(0, t.spec.duration + 1))
+            t.first_formed_at = None if rng.random() < 0.5 else 3
+        # Members on their goals, a hair off (inside and outside the tolerance) or far.
+        off = rng.choice([0.0, 0.0, 0.0, 9e-7, 1.1e-6, 30.0], (n, 1)) * rng.normal(size=(n, 2))
+        world.goal = world.position + off
+        world.goal[rng.random(n) < 0.1] = np.nan
+        fast, slow = copy.deepcopy(world), copy.deepcopy(world)
+        active = slow.active_tasks()
+        done = fast.advance_tasks()
+        assert done == (bool(active) and slow._advance(active, 1e-6))
+        for a, b in zip(fast.tasks.values(), slow.tasks.values(), strict=True):
+            assert dataclasses.astuple(a) == dataclasses.astuple(b)
+        for key in ("assigned", "goal", "seated"):
+            assert _same(getattr(fast, key), getattr(slow, key)), key
+        finished += done
+    assert finished > 0
+
+
+def test_an_exchange_with_a_robot_twice_is_told_from_one_without() -> None:
+    assert _distinct(np.array([3, 1, 2]))
+    assert not _distinct(np.array([3, 1, 3]))
+    assert _distinct(np.array([], dtype=np.intp))
+    assert not _distinct(np.arange(100) % 99)

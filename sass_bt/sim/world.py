@@ -124,25 +124,53 @@ class World:
 
     def advance_tasks(self, tol: float = 1e-6) -> bool:
         """Run the timer of every task whose formation is complete; True if one finished."""
+        active = self.active_tasks()
+        if not active:
+            return False
+        if self.n > _FEW_ROBOTS:
+            return self._advance(active, tol)
         finished = False
-        for t in self.active_tasks():
+        assigned, alive = self.assigned.tolist(), self.alive.tolist()
+        position, goal = self.position.tolist(), self.goal.tolist()
+        for t in active:
+            task = t.spec.id
+            members = [k for k, a in enumerate(assigned) if a == task and alive[k]]
+            if len(members) < t.spec.min_robots:
+                continue
+            # The norm of each row of position − goal, as in _advance: sqrt(x*x + y*y).
+            if not all(_near(position[k], goal[k], tol) for k in members):
+                continue
+            finished |= self._form(t, members)
+            for k in members if t.status is TaskStatus.DONE else ():
+                assigned[k] = 0
+        return finished
+
+    def _advance(self, active: list[TaskState], tol: float) -> bool:
+        """:meth:`advance_tasks` on arrays (for many robots)."""
+        finished = False
+        for t in active:
             members = np.flatnonzero((self.assigned == t.spec.id) & self.alive)
             if len(members) < t.spec.min_robots:
                 continue
             at_goal = np.linalg.norm(self.position[members] - self.goal[members], axis=1)
             if not np.all(at_goal < tol):
                 continue
-            if t.first_formed_at is None:
-                t.first_formed_at = self.tick
-            t.formed_ticks += 1
-            if t.formed_ticks >= t.spec.duration:
-                t.status = TaskStatus.DONE
-                t.completed_at = self.tick
-                self.assigned[members] = 0
-                self.goal[members] = np.nan
-                self.seated[members] = True
-                finished = True
+            finished |= self._form(t, members)
         return finished
+
+    def _form(self, t: TaskState, members: Any) -> bool:
+        """One more tick of a complete formation; True if that finished the task."""
+        if t.first_formed_at is None:
+            t.first_formed_at = self.tick
+        t.formed_ticks += 1
+        if t.formed_ticks < t.spec.duration:
+            return False
+        t.status = TaskStatus.DONE
+        t.completed_at = self.tick
+        self.assigned[members] = 0
+        self.goal[members] = np.nan
+        self.seated[members] = True
+        return True
 
     # ------------------------------------------------------------------ energy
 
@@ -170,7 +198,7 @@ class World:
         """Charge communication rounds to robots ``idx`` (0.01 % a round by default)."""
         cost = self.costs.comm_round
         idx, rounds = np.asarray(idx), np.asarray(rounds)
-        if len(np.unique(idx)) < len(idx):  # a robot twice: it pays in turn
+        if not _distinct(idx):  # a robot twice: it pays in turn
             for k, r in zip(idx.tolist(), rounds.tolist(), strict=True):
                 if r <= 0 or not self.alive[k]:
                     continue
@@ -332,6 +360,21 @@ class World:
 
 _FEW_ROBOTS = 48
 """Up to this many robots, the world's tick runs on Python floats."""
+
+
+def _near(p: list[float], g: list[float], tol: float) -> bool:
+    """Whether ``p`` lies within ``tol`` of ``g``, as ``np.linalg.norm`` of ``p − g``."""
+    dx, dy = p[0] - g[0], p[1] - g[1]
+    return math.sqrt(dx * dx + dy * dy) < tol
+
+
+def _distinct(idx: np.ndarray) -> bool:
+    """Whether no index repeats: a set of Python ints where ``np.unique``'s sort would cost
+    more than the few robots of an exchange."""
+    if idx.dtype.kind in "iu" and len(idx) <= _FEW_ROBOTS:
+        ids = idx.tolist()
+        return len(set(ids)) == len(ids)
+    return len(np.unique(idx)) == len(idx)
 
 
 def _goals_whole(goal: np.ndarray) -> bool:
