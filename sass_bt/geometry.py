@@ -127,7 +127,7 @@ def _near_pairs(points: list[list[float]], radius: float) -> list[tuple[int, int
     if not (radius > 0.0 and math.isfinite(radius)):
         return None
     xs = [p[0] for p in points]
-    if not math.isfinite(sum(xs) + sum(p[1] for p in points)):
+    if not math.isfinite(sum(xs) + sum([p[1] for p in points])):
         return None
     far_x = radius * (1.0 + _BAND)
     inner, outer = radius * radius * (1.0 - _BAND), radius * radius * (1.0 + _BAND)
@@ -340,16 +340,18 @@ def _safety_holds(
     if near is None:
         return None
     limits = [rad[i] + rad[j] + margin for i, j in near]
-    steps = [[float(dx), float(dy)] for dx, dy in stp]
+    steps = list(stp)  # rows are replaced below, never changed in place
     held: set[int] = set()
     while near:
-        moving = [dx != 0.0 or dy != 0.0 for dx, dy in steps]
         targets = set()
         for (i, j), limit in zip(near, limits, strict=True):
-            if _swept_gap(*pos[i], *steps[i], *pos[j], *steps[j]) < limit:
-                target = j if moving[j] else i
-                if moving[target]:
-                    targets.add(target)
+            si, sj = steps[i], steps[j]
+            if _swept_gap(*pos[i], *si, *pos[j], *sj) < limit:
+                # The lower-priority robot if it moves, else the other one if that moves.
+                if sj[0] != 0.0 or sj[1] != 0.0:
+                    targets.add(j)
+                elif si[0] != 0.0 or si[1] != 0.0:
+                    targets.add(i)
         if not targets:
             break
         for k in targets:
