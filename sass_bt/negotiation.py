@@ -702,3 +702,113 @@ def routing_conflict_sets(
     for members in sets:
         grouped[members] = True
     return sets + [np.array([i], dtype=np.intp) for i in np.flatnonzero(flags & ~grouped).tolist()]
+
+
+_FEW_PROPOSALS = 64
+"""Up to this many proposals their routing conflict sets are found on Python floats."""
+
+
+def few_potential_conflicts(
+    pos: Sequence[Sequence[float]],
+    step: Sequence[Sequence[float]],
+    rad: Sequence[float],
+    margin: float,
+) -> list[tuple[int, int]] | None:
+    """``geometry.potential_conflicts`` of a few robots on Python floats: the same pairs,
+    in the same order.
+
+    A sweep keeps every pair that starts within ``r_i + r_j + margin`` plus both step
+    lengths (the most two straight steps can close) plus a slack of 1e-9 of the
+    coordinates' size, which no rounding can close; each is decided as the array path
+    decides it (``geometry._swept_gap``: its operations in its order). ``None``: data the
+    sweep cannot vouch for (coordinates beyond 1e6, reaches out of range, not a number).
+    """
+    if len(pos) < 2:
+        return []
+    xs = [p[0] for p in pos]
+    ys = [p[1] for p in pos]
+    size = max(max(xs), -min(xs), max(ys), -min(ys))
+    slack = margin + 1e-9 * (1.0 + size)
+    reach = [
+        r + math.sqrt(sx * sx + sy * sy) + slack for (sx, sy), r in zip(step, rad, strict=True)
+    ]
+    finite = math.isfinite(sum(xs) + sum(ys) + size + sum(reach))
+    if not (finite and size < 1e6 and min(reach) > 1e-100 and max(reach) < 1e100):
+        return None
+    pairs = []
+    for a, b in reach_pairs(xs, ys, reach):
+        (sax, say), (sbx, sby) = step[a], step[b]
+        gap = geometry._swept_gap(xs[a], ys[a], sax, say, xs[b], ys[b], sbx, sby)
+        if gap < rad[a] + rad[b] + margin:
+            pairs.append((a, b))
+    return pairs
+
+
+def routing_conflict_lists(
+    positions: Sequence[Sequence[float]],
+    steps: Sequence[Sequence[float]],
+    radii: Sequence[float],
+    deviating: Sequence[bool],
+) -> list[list[int]]:
+    """:func:`routing_conflict_sets` of data held as Python floats (a robot's route
+    proposals), as lists: up to :data:`_FEW_PROPOSALS` no array is made of them."""
+    n = len(positions)
+    few = _few_routing_sets(positions, steps, radii, deviating) if n <= _FEW_PROPOSALS else None
+    if few is not None:
+        return few
+    return [
+        members.tolist()
+        for members in routing_conflict_sets(
+            np.array(positions, dtype=float).reshape(-1, 2),
+            np.array(steps, dtype=float).reshape(-1, 2),
+            np.array(radii, dtype=float),
+            np.array(deviating, dtype=bool),
+        )
+    ]
+
+
+def _few_routing_sets(
+    positions: Sequence[Sequence[float]],
+    steps: Sequence[Sequence[float]],
+    radii: Sequence[float],
+    deviating: Sequence[bool],
+) -> list[list[int]] | None:
+    """:func:`routing_conflict_sets` on Python floats (``None``: data it cannot vouch for).
+
+    The robots within reach of a flagged one are what ``potential_conflicts`` finds of
+    discs of radius ``reach / 2`` standing still: centres closer than ``reach``, as
+    ``sqrt(dx*dx + dy*dy) < reach / 2 + reach / 2`` (the swept distance without motion).
+    ``reach`` needs the longest step as ``np.hypot`` has it: asked of the steps that may be
+    the longest (within a relative 1e-12 of the longest by ``sqrt``) alone.
+    """
+    n = len(positions)
+    flags = [bool(f) for f in deviating]
+    pairs = few_potential_conflicts(positions, steps, radii, ROUTE_MARGIN) if n >= 2 else []
+    if pairs is None:
+        return None
+    for a, b in pairs:
+        flags[a] = flags[b] = True
+    if not any(flags):
+        return []
+    approx = [math.sqrt(sx * sx + sy * sy) for sx, sy in steps]
+    longest = max(approx)
+    if not (math.isfinite(sum(approx) + sum(radii)) and longest < 1e100):
+        return None
+    maybe = [k for k, a in enumerate(approx) if a >= longest * _NEAR]
+    step_max = float(np.hypot([steps[k][0] for k in maybe], [steps[k][1] for k in maybe]).max())
+    reach = 2.0 * float(max(radii)) + 2.0 * step_max
+    half = reach / 2
+    limit = half + half
+    xs = [p[0] for p in positions]
+    ys = [p[1] for p in positions]
+    if not (math.isfinite(sum(xs) + sum(ys)) and 1e-100 < half < 1e100):
+        return None
+    edges = list(pairs)
+    for a, b in reach_pairs(xs, ys, [half] * n):
+        if flags[a] or flags[b]:
+            dx, dy = xs[a] - xs[b], ys[a] - ys[b]
+            if math.sqrt(dx * dx + dy * dy) < limit:
+                edges.append((a, b))
+    sets = _pair_sets(n, edges, [True] * n)
+    grouped = {k for members in sets for k in members}
+    return sets + [[k] for k in range(n) if flags[k] and k not in grouped]

@@ -264,3 +264,40 @@ def test_a_boards_near_proposals_are_the_scans_in_order(seed: int) -> None:
             want = tuple(q for q in known if abs(q[1][0] - x) <= near and abs(q[1][1] - y) <= near)
             assert board.others(x, y, (), near) == want
     assert kept > 1000
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_routing_sets_on_floats_are_the_array_sets_to_the_bit(seed: int) -> None:
+    rng = np.random.default_rng(400 + seed)
+    seen = set()
+    for trial in range(300):
+        known = _proposals(rng, int(rng.integers(0, negotiation._FEW_PROPOSALS + 1)))
+        pos = [p[1] for p in known]
+        step = [p[2] for p in known]
+        if trial % 5 == 0:  # steps of one length: every step may be the longest
+            step = [(6.0 * float(np.cos(k)), 6.0 * float(np.sin(k))) for k in range(len(known))]
+        rad = [p[0].radius for p in known]
+        deviating = (rng.random(len(known)) < float(rng.choice([0.0, 0.1, 0.5]))).tolist()
+        arrays = (
+            np.array(pos, dtype=float).reshape(-1, 2),
+            np.array(step, dtype=float).reshape(-1, 2),
+            np.array(rad, dtype=float),
+        )
+        want = [s.tolist() for s in negotiation.routing_conflict_sets(*arrays, deviating)]
+        assert negotiation.routing_conflict_lists(pos, step, rad, deviating) == want
+        few = negotiation._few_routing_sets(pos, step, rad, deviating)
+        assert few == want
+        seen.update([min(len(s), 3) for s in want] or [0])
+    assert seen == {0, 1, 2, 3}  # no set, sets of one (deviating alone), of two, of more
+
+
+def test_routing_sets_of_data_the_sweep_cannot_vouch_for_go_the_array_way() -> None:
+    pos = [(2e6, 0.0), (2e6 + 1.5, 0.0), (2e6 + 9.0, 1.0)]  # beyond the sweep's 1e6
+    step = [(1.0, 0.0), (0.0, 0.0), (0.0, 0.0)]
+    rad = [1.0, 1.0, 1.0]
+    assert negotiation._few_routing_sets(pos, step, rad, [True, False, False]) is None
+    want = negotiation.routing_conflict_sets(
+        np.array(pos), np.array(step), np.array(rad), np.array([True, False, False])
+    )
+    got = negotiation.routing_conflict_lists(pos, step, rad, [True, False, False])
+    assert got == [s.tolist() for s in want]

@@ -13,10 +13,10 @@ from scipy.spatial import cKDTree
 from .. import formation, geometry
 from ..negotiation import (
     ROUTE_MARGIN,
+    few_potential_conflicts,
     ranking_digest,
-    reach_pairs,
     rectangle_conflict_lists,
-    routing_conflict_sets,
+    routing_conflict_lists,
     sort_queue,
 )
 from ..planning.api import (
@@ -529,29 +529,15 @@ def _pairs(known: tuple) -> list[tuple[int, int]]:
 
 
 def _few_pairs(known: tuple) -> list[tuple[int, int]] | None:
-    """``geometry.potential_conflicts`` of a few proposals on Python floats, as robot ids.
-
-    A sweep keeps every pair that starts within ``r_i + r_j + ROUTE_MARGIN`` plus both
-    step lengths (the most two straight steps can close) plus a slack of 1e-9 of the
-    coordinates' size, which no rounding can close; each is decided as the array path
-    decides it (``geometry._swept_gap``: its operations in its order). ``None``: data the
-    sweep cannot vouch for (coordinates beyond 1e6, reaches out of range, not a number).
-    """
-    xs = [p[1][0] for p in known]
-    ys = [p[1][1] for p in known]
-    size = max(max(xs), -min(xs), max(ys), -min(ys))
-    slack = ROUTE_MARGIN + 1e-9 * (1.0 + size)
-    reach = [p[0].radius + math.sqrt(p[2][0] * p[2][0] + p[2][1] * p[2][1]) + slack for p in known]
-    finite = math.isfinite(sum(xs) + sum(ys) + size + sum(reach))
-    if not (finite and size < 1e6 and min(reach) > 1e-100 and max(reach) < 1e100):
+    """``geometry.potential_conflicts`` of a few proposals on Python floats
+    (``negotiation.few_potential_conflicts``), as robot ids."""
+    pos = [p[1] for p in known]
+    step = [p[2] for p in known]
+    rad = [p[0].radius for p in known]
+    rows = few_potential_conflicts(pos, step, rad, ROUTE_MARGIN)
+    if rows is None:
         return None
-    pairs = []
-    for a, b in reach_pairs(xs, ys, reach):
-        (da, (pax, pay), (sax, say), *_), (db, (pbx, pby), (sbx, sby), *_) = known[a], known[b]
-        gap = geometry._swept_gap(pax, pay, sax, say, pbx, pby, sbx, sby)
-        if gap < da.radius + db.radius + ROUTE_MARGIN:
-            pairs.append((da.id, db.id))
-    return pairs
+    return [(known[a][0].id, known[b][0].id) for a, b in rows]
 
 
 def _broadcast(io: Any) -> bool:
@@ -583,9 +569,13 @@ def _conflict_sets(known: tuple) -> tuple[tuple[int, ...], ...]:
     if len(known) == 1:  # alone: a set of its own if it deviates, else none
         return ((known[0][0].id,),) if known[0][4] else ()
     ids = [p[0].id for p in known]
-    deviating = np.array([bool(p[4]) for p in known])
-    sets = routing_conflict_sets(*_arrays(known), deviating)
-    return tuple(tuple(ids[i] for i in cs.tolist()) for cs in sets)
+    sets = routing_conflict_lists(
+        [p[1] for p in known],
+        [p[2] for p in known],
+        [p[0].radius for p in known],
+        [bool(p[4]) for p in known],
+    )
+    return tuple(tuple(ids[i] for i in cs) for cs in sets)
 
 
 class NegotiateRoute(SassBehaviour):
