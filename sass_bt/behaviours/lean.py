@@ -286,6 +286,9 @@ class NeedsPriority(_Lean, _NeedsPriority, register=False):
 
     _met: tuple[tuple[str, typing.Any], ...] | None = None
     """Each level's ``(storage key, default)``, lowest first; None: read through ports."""
+    _met_cut: tuple[tuple[str, typing.Any], ...] = ()
+    _met_for = -1
+    """``_met`` cut to the levels a tree of ``_met_for`` children reads."""
 
     def setup_ports(self, *args: typing.Any, **kwargs: typing.Any) -> None:
         super().setup_ports(*args, **kwargs)
@@ -294,6 +297,7 @@ class NeedsPriority(_Lean, _NeedsPriority, register=False):
         self._met = (
             tuple((self._in_keys[p], self._in_defaults[p]) for p in names) if direct else None
         )
+        self._met_for = -1
 
     def _run(self) -> None:
         if self.status is not RUNNING:
@@ -308,8 +312,9 @@ class NeedsPriority(_Lean, _NeedsPriority, register=False):
                     chosen = i
                     break
         else:
-            for i in range(min(n - 1, len(met))):
-                key, default = met[i]
+            if n != self._met_for:  # the levels a tree of n children reads (n − 1 at most)
+                self._met_cut, self._met_for = met[: max(n - 1, 0)], n
+            for i, (key, default) in enumerate(self._met_cut):
                 if not _STORAGE_GET(key, default):
                     chosen = i
                     break
