@@ -311,23 +311,6 @@ def resolve_safety(
     return _resolve_safety(pos, stp, rad, margin, held)
 
 
-def resolve_safety_floats(
-    positions: list[list[float]], steps: list[list[float]], radii: list[float]
-) -> tuple[list[list[float]], list[int]]:
-    """:func:`resolve_safety` (``margin = 0``) for callers that hold Python floats: the new
-    steps and the robots held, in index order; to the bit what the arrays give."""
-    targets = _safety_holds(positions, steps, radii, 0.0) if len(positions) >= 2 else []
-    if targets is None:
-        array, held = resolve_safety(positions, steps, radii)
-        return array.tolist(), np.flatnonzero(held).tolist()
-    if not targets:
-        return steps, targets
-    stp = [list(d) for d in steps]
-    for k in targets:
-        stp[k] = [0.0, 0.0]
-    return stp, targets
-
-
 def _safety_holds(
     pos: list[list[float]], stp: list[list[float]], rad: list[float], margin: float
 ) -> list[int] | None:

@@ -113,12 +113,6 @@ def test_the_safety_guard_of_a_few_robots_holds_what_the_arrays_hold(seed: int) 
         else:
             want_steps, want_held = stp.copy(), held
         assert _same(got_steps, want_steps) and _same(got_held, want_held)
-        if margin == 0.0:
-            steps, held_ids = geometry.resolve_safety_floats(
-                pos.tolist(), stp.tolist(), rad.tolist()
-            )
-            assert _same(np.array(steps, dtype=float).reshape(-1, 2), want_steps)
-            assert held_ids == np.flatnonzero(want_held).tolist()
         holds += int(got_held.sum())
     assert holds > 0, "the crowds must make the guard hold robots"
 
@@ -156,16 +150,16 @@ def _state(world: World) -> dict[str, Any]:
 
 
 @pytest.mark.parametrize("seed", range(4))
-def test_a_small_worlds_tick_on_floats_is_the_tick_on_arrays(seed: int) -> None:
+def test_a_worlds_lean_tick_is_the_tick_on_arrays(seed: int) -> None:
     rng = np.random.default_rng(seed)
     deaths = holds = charged = 0
     for _ in range(100):
-        n = int(rng.integers(1, 30))
+        n = int(rng.integers(1, 70))
         world = _random_world(rng, n)
         commands = rng.normal(0.0, 6.0, (n, 2)) * (rng.random((n, 1)) < 0.7)
         commands[rng.random(n) < 0.2] *= 10.0  # too long: cut to a step
         fast, slow = copy.deepcopy(world), copy.deepcopy(world)
-        assert _same(fast._execute_floats(commands.copy()), slow._execute_arrays(commands.copy()))
+        assert _same(fast._execute_lean(commands.copy()), slow._execute_arrays(commands.copy()))
         a, b = _state(fast), _state(slow)
         assert a.keys() == b.keys()
         for key in a:

@@ -233,8 +233,8 @@ class World:
         The guard is the safety need acting below every plan: a step that would bring two
         discs into contact is replaced by a stop. Returns the executed steps.
         """
-        if self.n <= _FEW_ROBOTS and commands.dtype == np.float64 and _goals_whole(self.goal):
-            return self._execute_floats(commands)
+        if commands.dtype == np.float64 and _goals_whole(self.goal):
+            return self._execute_lean(commands)
         return self._execute_arrays(commands)
 
     def _execute_arrays(self, commands: np.ndarray) -> np.ndarray:
@@ -275,87 +275,51 @@ class World:
         self.stalled = np.where(off_goal & ~moving & self.alive, self.stalled + 1, 0)
         return steps
 
-    def _execute_floats(self, commands: np.ndarray) -> np.ndarray:
-        """:meth:`_execute_arrays` robot by robot on Python floats, without numpy's cost per
-        call on a few rows: the same IEEE operations in the same order (``norm`` of a row is
-        ``sqrt(x*x + y*y)``, ``np.minimum(a, b)`` is ``a if a < b or a != a else b``)."""
+    def _execute_lean(self, commands: np.ndarray) -> np.ndarray:
+        """:meth:`_execute_arrays` without numpy's functions written in Python (``norm``,
+        ``any``, ``flatnonzero``, ``nan_to_num``), whose own cost is most of a tick's for a
+        few robots: the same IEEE operations element by element (a row's norm is
+        ``sqrt(x*x + y*y)``; with every goal row finite or all NaN, the distance to a
+        goal of NaN is NaN, never above the tolerance, as ``has_goal`` makes it there)."""
+        alive, limit = self.alive, self.step_length
+        steps = np.where(alive[:, None], commands, 0.0)
+        x, y = steps[:, 0], steps[:, 1]
+        lengths = np.sqrt(x * x + y * y)
+        too_long = lengths > limit + 1e-9
+        if too_long.any():
+            steps[too_long] *= (limit[too_long] / lengths[too_long])[:, None]
+        steps, held = geometry.resolve_safety(self.position, steps, self.radius)
+        self.safety_holds += int(np.count_nonzero(held))
+        self.position += steps
+        x, y = steps[:, 0], steps[:, 1]
+        dist = np.sqrt(x * x + y * y)
         led, costs = self.ledger, self.costs
-        alive, limit = self.alive.tolist(), self.step_length.tolist()
-        steps: list[list[float]] = []
-        for (x, y), live, most in zip(commands.tolist(), alive, limit, strict=True):
-            if not live:
-                x, y = 0.0, 0.0
-            else:
-                length = math.sqrt(x * x + y * y)
-                if length > most + 1e-9:
-                    scale = most / length
-                    x, y = x * scale, y * scale
-            steps.append([x, y])
-        position = self.position.tolist()
-        steps, held = geometry.resolve_safety_floats(position, steps, self.radius.tolist())
-        self.safety_holds += len(held)
-        goal, seated = self.goal.tolist(), self.seated.tolist()
-        battery, distance = self.battery.tolist(), led.distance.tolist()
-        held_ticks, stalled = led.held_ticks.tolist(), self.stalled.tolist()
-        # The four books a standing or moving robot pays into, as in _execute_arrays.
-        arrays = (led.move, led.held, led.performing, led.idle)
-        books = [b.tolist() for b in arrays]
-        fees = (0.0, float(costs.idle), float(costs.performing), float(costs.idle))
-        move, dead = float(costs.move), list[int]()
-        moved, stuck = [False] * self.n, [False] * self.n
-        for k, ((px, py), (sx, sy), (gx, gy)) in enumerate(zip(position, steps, goal, strict=True)):
-            px, py = px + sx, py + sy
-            position[k] = [px, py]
-            dist = math.sqrt(sx * sx + sy * sy)
-            distance[k] += dist
-            moved[k] = moving = dist > 0
-            has_goal = gx == gx
-            off = False
-            if has_goal:
-                dx, dy = px - gx, py - gy
-                off = math.sqrt(dx * dx + dy * dy) > 1e-6
-            stuck[k] = off and not moving
-            if alive[k]:
-                if moving:
-                    book, amount = 0, move * dist / limit[k]
-                elif off:
-                    book, amount = 1, fees[1]
-                    held_ticks[k] += 1
-                else:
-                    book = 2 if has_goal or seated[k] else 3
-                    amount = fees[book]
-                left = battery[k]
-                paid = amount if amount < left or amount != amount else left
-                battery[k] = left - paid
-                books[book][k] += paid
-                if battery[k] <= 0.0:
-                    dead.append(k)
-            seated[k] = seated[k] and not moving and not has_goal
-        for k in dead:
-            battery[k] = 0.0
-        self.position[:] = position
-        self.battery[:] = battery
-        led.distance[:] = distance
-        led.held_ticks[:] = held_ticks
-        for array, book in zip(arrays, books, strict=True):
-            array[:] = book
-        for k in dead:
-            self.kill(k)
-        alive = self.alive.tolist()
+        led.distance += dist
+        moving = dist > 0
+        gap = self.position - self.goal
+        x, y = gap[:, 0], gap[:, 1]
+        off_goal = np.sqrt(x * x + y * y) > 1e-6
+        has_goal = self.goal[:, 0] == self.goal[:, 0]
+        still = alive & ~moving
+        held_now = still & off_goal
+        waiting = still & ~off_goal
+        busy = has_goal | self.seated
+        mover = (alive & moving).nonzero()[0]
+        self._spend_all(mover, costs.move * dist[mover] / limit[mover], led.move)
+        led.held_ticks[held_now] += 1
+        self._spend_all(held_now.nonzero()[0], costs.idle, led.held)
+        self._spend_all((waiting & busy).nonzero()[0], costs.performing, led.performing)
+        self._spend_all((waiting & ~busy).nonzero()[0], costs.idle, led.idle)
         if self.charging.any():
-            for k in np.flatnonzero(self.charging).tolist():
-                if alive[k] and not moved[k]:
-                    gain = min(self.costs.charge_rate, 100.0 - self.battery[k])
-                    self.battery[k] += gain
-                    self.ledger.charged[k] += gain
+            for k in (self.charging & self.alive & ~moving).nonzero()[0].tolist():
+                gain = min(self.costs.charge_rate, 100.0 - self.battery[k])
+                self.battery[k] += gain
+                self.ledger.charged[k] += gain
             self.charging[:] = False
-        self.last_step = np.array(steps, dtype=float).reshape(self.n, 2)
-        self.seated[:] = seated
-        self.stalled = np.array(
-            [c + 1 if s and a else 0 for c, s, a in zip(stalled, stuck, alive, strict=True)],
-            dtype=np.int64,
-        )
-        return self.last_step
+        self.last_step = steps
+        self.seated &= ~moving & ~has_goal
+        self.stalled = np.where(off_goal & ~moving & self.alive, self.stalled + 1, 0)
+        return steps
 
 
 _FEW_ROBOTS = 48
@@ -379,7 +343,10 @@ def _distinct(idx: np.ndarray) -> bool:
 
 def _goals_whole(goal: np.ndarray) -> bool:
     """Whether every goal row is finite or all NaN (no goal), where ``short_of_goal``'s
-    ``nan_to_num`` changes nothing that :meth:`World._execute_floats` reads."""
+    ``nan_to_num`` changes nothing that :meth:`World._execute_lean` reads."""
+    if len(goal) > _FEW_ROBOTS:
+        finite, nan = np.isfinite(goal), np.isnan(goal)
+        return bool(((finite[:, 0] & finite[:, 1]) | (nan[:, 0] & nan[:, 1])).all())
     for gx, gy in goal.tolist():
         if not (math.isfinite(gx) and math.isfinite(gy)) and not (gx != gx and gy != gy):
             return False
