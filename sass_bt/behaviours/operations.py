@@ -379,7 +379,8 @@ class _RouteBoard:
         self._row_at: dict[tuple[float, float], int] = {}
         self._rows: dict[float, Any] = {}
         self._box_at: dict[tuple[float, float], int] | None = None
-        self._boxes: dict[float, list[list[int]] | None] = {}
+        self._boxes: dict[float, list[list[int]]] = {}
+        self._asked: set[float] = set()
 
     def conflict_set(self, me: int, mine_set: tuple[int, ...]) -> tuple:
         """The proposals of ``mine_set``; under broadcast, members of a set plan (the
@@ -423,18 +424,23 @@ class _RouteBoard:
 
     def _box_rows(self, x: float, y: float, near: float) -> list[int] | None:
         """Rows of the proposals within ``near`` of (x, y) on both axes, when (x, y) is a
-        proposal's own position (``None`` otherwise): the first question for a reach
-        answers it for every row at once (:func:`_box_neighbours`)."""
+        proposal's own position (``None`` otherwise, and for the first question: most
+        boards of a local round are asked once, and a scan is cheaper than a table); the
+        second question for a reach answers it for every row (:func:`_box_neighbours`)."""
+        table = self._boxes.get(near)
+        if table is None:
+            if near not in self._asked:
+                self._asked.add(near)
+                return None
+            table = _box_neighbours(self.known, near)
+            if table is None:
+                return None
+            self._boxes[near] = table
         if self._box_at is None:
             xy = [p[1] for p in self.known]
             self._box_at = {(float(a), float(b)): i for i, (a, b) in enumerate(xy)}
         row = self._box_at.get((x, y))
-        if row is None:
-            return None
-        table = self._boxes.get(near)
-        if table is None:
-            table = self._boxes[near] = _box_neighbours(self.known, near)
-        return None if table is None else table[row]
+        return None if row is None else table[row]
 
     def _candidates(self, x: float, y: float, near: float) -> list[int]:
         """Rows of the proposals within ``near`` (a hair more) of (x, y) on both axes.
