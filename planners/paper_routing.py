@@ -21,7 +21,7 @@ two rules, each counted in the plan, keep the set from stalling where the plain 
 from __future__ import annotations
 
 import math
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
@@ -30,6 +30,17 @@ from sass_bt.planning.api import Infeasible, Parameter, RoutingPlan, RoutingRequ
 
 _AT_GOAL = shared.AT_GOAL
 """An agent nearer than this to its goal is there: it passes the turn."""
+
+
+class _Mover(NamedTuple):
+    """The agent whose turn it is, and the request's arrays its options are made of."""
+
+    k: int
+    pos: np.ndarray
+    goal: np.ndarray
+    rad: np.ndarray
+    step: float
+    obstacles: np.ndarray
 
 
 class PaperStopGo:
@@ -111,7 +122,7 @@ class PaperStopGo:
         for k in range(len(agents)):
             if arrived[k]:
                 continue  # already there: it passes the turn
-            chosen = self._choose(k, pos, goal, rad, agents[k].step, obstacles, moving)
+            chosen = self._choose(_Mover(k, pos, goal, rad, agents[k].step, obstacles), moving)
             if chosen is None:
                 passes += 1
                 continue
@@ -121,16 +132,7 @@ class PaperStopGo:
         waits = sum(1 for k in range(len(agents)) if not arrived[k] and steps[k] == (0.0, 0.0))
         return RoutingPlan(steps=tuple(steps), waits=waits, passes=passes, fallbacks=fallbacks)
 
-    def _choose(
-        self,
-        k: int,
-        pos: np.ndarray,
-        goal: np.ndarray,
-        rad: np.ndarray,
-        step: float,
-        obstacles: np.ndarray,
-        moving: np.ndarray,
-    ) -> tuple[int, tuple[float, float]] | None:
+    def _choose(self, mover: _Mover, moving: np.ndarray) -> tuple[int, tuple[float, float]] | None:
         """The mover's first free option, as (its place in :meth:`_options`, its step), or
         ``None``.
 
@@ -138,42 +140,26 @@ class PaperStopGo:
         static discs (a grid search each) are worked out only when the turned and the
         straight step are both blocked: the answer is the one of testing every option.
         """
-        rows = self._rows(k, pos, rad, obstacles, moving)
-        head = self._head_options(k, pos, goal, rad, step, obstacles)
+        rows = self._rows(mover, moving)
+        head = self._head_options(mover)
         for i, (dx, dy) in enumerate(head):
             if shared.clear_of(rows, dx, dy):
                 return i, (dx, dy)
-        tail = self._tail_options(k, pos, goal, rad, step, obstacles)
+        tail = self._tail_options(mover)
         for i, (dx, dy) in enumerate(tail, start=len(head)):
             if shared.clear_of(rows, dx, dy):
                 return i, (dx, dy)
         return None
 
-    def _options(
-        self,
-        k: int,
-        pos: np.ndarray,
-        goal: np.ndarray,
-        rad: np.ndarray,
-        step: float,
-        obstacles: np.ndarray,
-    ) -> np.ndarray:
+    def _options(self, mover: _Mover) -> np.ndarray:
         """The mover's steps, best first: the authors' (turned) step, then the fallbacks."""
-        head = self._head_options(k, pos, goal, rad, step, obstacles)
-        tail = self._tail_options(k, pos, goal, rad, step, obstacles)
+        head, tail = self._head_options(mover), self._tail_options(mover)
         return np.array(head + tail, dtype=float).reshape(-1, 2)
 
-    def _head_options(
-        self,
-        k: int,
-        pos: np.ndarray,
-        goal: np.ndarray,
-        rad: np.ndarray,
-        step: float,
-        obstacles: np.ndarray,
-    ) -> list[tuple[float, float]]:
+    def _head_options(self, mover: _Mover) -> list[tuple[float, float]]:
         """The authors' step (turned away from the closest other member when that one lies
         in its collision cone), then, if it was turned, the straight step."""
+        k, pos, goal, rad, step, obstacles = mover
         here = pos[k]
         to_goal = goal[k] - here
         distance = math.hypot(float(to_goal[0]), float(to_goal[1]))
@@ -202,17 +188,10 @@ class PaperStopGo:
             options.append((float(straight[0]), float(straight[1])))
         return options
 
-    def _tail_options(
-        self,
-        k: int,
-        pos: np.ndarray,
-        goal: np.ndarray,
-        rad: np.ndarray,
-        step: float,
-        obstacles: np.ndarray,
-    ) -> list[tuple[float, float]]:
+    def _tail_options(self, mover: _Mover) -> list[tuple[float, float]]:
         """The fallbacks: the full step toward the goal or the next corner around the
         static discs, then full steps turned by growing angles on either side of it."""
+        k, pos, goal, rad, step, obstacles = mover
         here = pos[k]
         target = self._target(here, goal[k], float(rad[k]), pos, k, obstacles)
         delta = target - here
@@ -251,14 +230,7 @@ class PaperStopGo:
             resolution=None,
         )
 
-    def _rows(
-        self,
-        k: int,
-        pos: np.ndarray,
-        rad: np.ndarray,
-        obstacles: np.ndarray,
-        moving: np.ndarray,
-    ) -> list[shared.Row]:
+    def _rows(self, mover: _Mover, moving: np.ndarray) -> list[shared.Row]:
         """What the mover's swept test needs of every other disc, for
         :func:`~planners._routing_shared.clear_of`.
 
@@ -266,6 +238,7 @@ class PaperStopGo:
         are tested one at a time on Python floats (a set holds a few discs; most first
         options are free), as :func:`~planners._routing_shared.swept_clear` would, to the bit.
         """
+        k, pos, _, rad, _, obstacles = mover
         others = [
             (x, y, 0.0, 0.0, r)
             for j, ((x, y), r) in enumerate(zip(pos.tolist(), rad.tolist(), strict=True))

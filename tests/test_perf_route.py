@@ -256,8 +256,9 @@ class _PaperWholeMatrix(PaperStopGo):
     """:class:`PaperStopGo` working out every option first and testing them all against
     every other disc in one numpy test, as first written."""
 
-    def _choose(self, k, pos, goal, rad, step, obstacles, moving):  # type: ignore[no-untyped-def]
-        options = self._options(k, pos, goal, rad, step, obstacles)
+    def _choose(self, mover, moving):  # type: ignore[no-untyped-def]
+        options = self._options(mover)
+        k, pos, _, rad, _, obstacles = mover
         others = np.delete(np.arange(len(pos)), k)
         other_pos = np.concatenate((pos[others], obstacles[:, :2], moving[:, :2]))
         other_step = np.concatenate((np.zeros((len(others) + len(obstacles), 2)), moving[:, 2:4]))
