@@ -252,28 +252,7 @@ class World:
         moving = dist > 0
         has_goal = ~np.isnan(self.goal[:, 0])
         off_goal = self.short_of_goal()
-        led, costs = self.ledger, self.costs
-        # Each live robot pays for exactly one of these this tick (what _spend does for one
-        # robot, for all of a kind at once: the same IEEE operations element by element).
-        still = self.alive & ~moving
-        held_now = still & off_goal
-        waiting = still & ~off_goal
-        busy = has_goal | self.seated
-        mover = np.flatnonzero(self.alive & moving)
-        self._spend_all(mover, costs.move * dist[mover] / self.step_length[mover], led.move)
-        led.held_ticks[held_now] += 1
-        self._spend_all(np.flatnonzero(held_now), costs.idle, led.held)
-        self._spend_all(np.flatnonzero(waiting & busy), costs.performing, led.performing)
-        self._spend_all(np.flatnonzero(waiting & ~busy), costs.idle, led.idle)
-        for k in np.flatnonzero(self.charging & self.alive & ~moving).tolist():
-            gain = min(self.costs.charge_rate, 100.0 - self.battery[k])
-            self.battery[k] += gain
-            self.ledger.charged[k] += gain
-        self.charging[:] = False
-        self.last_step = steps
-        self.seated &= ~moving & ~has_goal
-        self.stalled = np.where(off_goal & ~moving & self.alive, self.stalled + 1, 0)
-        return steps
+        return self._settle(steps, dist, moving, off_goal, has_goal)
 
     def _execute_lean(self, commands: np.ndarray) -> np.ndarray:
         """:meth:`_execute_arrays` without numpy's functions written in Python (``norm``,
@@ -293,19 +272,33 @@ class World:
         self.position += steps
         x, y = steps[:, 0], steps[:, 1]
         dist = np.sqrt(x * x + y * y)
-        led, costs = self.ledger, self.costs
-        led.distance += dist
+        self.ledger.distance += dist
         moving = dist > 0
         gap = self.position - self.goal
         x, y = gap[:, 0], gap[:, 1]
         off_goal = np.sqrt(x * x + y * y) > 1e-6
         has_goal = self.goal[:, 0] == self.goal[:, 0]
+        return self._settle(steps, dist, moving, off_goal, has_goal)
+
+    def _settle(
+        self,
+        steps: np.ndarray,
+        dist: np.ndarray,
+        moving: np.ndarray,
+        off_goal: np.ndarray,
+        has_goal: np.ndarray,
+    ) -> np.ndarray:
+        """The books of a tick's executed ``steps``: move, held, performing or idle,
+        charging, seats and stall counts; returns the steps."""
+        led, costs, alive = self.ledger, self.costs, self.alive
+        # Each live robot pays for exactly one of these this tick (what _spend does for one
+        # robot, for all of a kind at once: the same IEEE operations element by element).
         still = alive & ~moving
         held_now = still & off_goal
         waiting = still & ~off_goal
         busy = has_goal | self.seated
         mover = (alive & moving).nonzero()[0]
-        self._spend_all(mover, costs.move * dist[mover] / limit[mover], led.move)
+        self._spend_all(mover, costs.move * dist[mover] / self.step_length[mover], led.move)
         led.held_ticks[held_now] += 1
         self._spend_all(held_now.nonzero()[0], costs.idle, led.held)
         self._spend_all((waiting & busy).nonzero()[0], costs.performing, led.performing)
