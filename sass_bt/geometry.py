@@ -192,15 +192,23 @@ def _reach(stp: list[list[float]], rad: list[float], margin: float) -> float | N
     return 2.0 * max(rad) + 2.0 * math.sqrt(max(squares)) + margin
 
 
+def _candidate_floats(
+    pos: list[list[float]], stp: list[list[float]], rad: list[float], margin: float
+) -> list[tuple[int, int]] | None:
+    """The pairs whose swept discs could come within ``margin`` this tick (the k-d tree's
+    candidates of :func:`_candidate_pairs`), on Python floats; ``None`` when not sure."""
+    reach = _reach(stp, rad, margin)
+    if reach is None:
+        return None
+    return _near_pairs(pos, reach * (1.0 + 1e-9) + 1e-9)
+
+
 def _conflicts_few(
     pos: list[list[float]], stp: list[list[float]], rad: list[float], margin: float
 ) -> list[tuple[int, int]] | None:
     """:func:`_potential_conflicts` on Python floats, the same IEEE operations in the same
     order pair by pair (``_swept_gap``); ``None`` when not sure (see :func:`_near_pairs`)."""
-    reach = _reach(stp, rad, margin)
-    if reach is None:
-        return None
-    near = _near_pairs(pos, reach * (1.0 + 1e-9) + 1e-9)
+    near = _candidate_floats(pos, stp, rad, margin)
     if near is None:
         return None
     return [
@@ -316,10 +324,7 @@ def _safety_holds(
 ) -> list[int] | None:
     """The robots :func:`_resolve_safety` holds, sorted, on Python floats (the same IEEE
     operations pair by pair); ``None`` when not sure (see :func:`_near_pairs`)."""
-    reach = _reach(stp, rad, margin)
-    if reach is None:
-        return None
-    near = _near_pairs(pos, reach * (1.0 + 1e-9) + 1e-9)
+    near = _candidate_floats(pos, stp, rad, margin)
     if near is None:
         return None
     limits = [rad[i] + rad[j] + margin for i, j in near]
