@@ -121,7 +121,7 @@ def test_at_goal_on_python_floats_decides_as_on_numpy_scalars() -> None:
 def test_fitting_in_range_on_python_floats_answers_as_the_arrays() -> None:
     """A few points whose bounding-box diagonal is right at the smallest range, a hair
     either side of it, and far from it: the lists answer as the arrays, to the bit."""
-    from sass_bt.comm.graph import _fits_in_range, _fits_in_range_lists
+    from sass_bt.comm.graph import _fits_in_range, _fits_in_range_arrays, _fits_in_range_lists
 
     rng = np.random.default_rng(3)
     answers = []
@@ -134,8 +134,9 @@ def test_fitting_in_range_on_python_floats_answers_as_the_arrays() -> None:
         ranges[int(rng.integers(n))] = diagonal * float(
             rng.choice([1.0, 1.0 - 1e-16, 1.0 + 1e-16, np.nextafter(1.0, 0.0), 0.5, 2.0])
         )
-        want = _fits_in_range(points, ranges)
+        want = _fits_in_range_arrays(points, ranges)
         assert _fits_in_range_lists(points.tolist(), ranges.tolist()) is want
+        assert _fits_in_range(points, ranges) is want
         answers.append(want)
     assert 100 < sum(answers) < len(answers) - 100  # both answers, many right at the limit
 

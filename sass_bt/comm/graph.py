@@ -75,16 +75,24 @@ def _fits_in_range(points: NDArray[np.float64], radii: NDArray[np.float64]) -> b
     """True when every pair is linked: the bounding box's diagonal is within every range.
 
     Floating-point subtraction, squaring, summing and the square root are monotone, so no
-    computed pair distance exceeds the computed diagonal: the shortcut is exact.
+    computed pair distance exceeds the computed diagonal: the shortcut is exact. Up to
+    :data:`_FEW_POINTS` points it is worked out on Python floats (numpy's cost per call
+    would be most of it), with the same answer to the bit.
     """
+    if 0 < len(points) <= _FEW_POINTS:
+        return _fits_in_range_lists(points.tolist(), radii.tolist())
+    return _fits_in_range_arrays(points, radii)
+
+
+def _fits_in_range_arrays(points: NDArray[np.float64], radii: NDArray[np.float64]) -> bool:
+    """:func:`_fits_in_range` on arrays (for many points, and as the reference)."""
     span = points.max(axis=0) - points.min(axis=0)
     return bool(np.sqrt((span**2).sum()) <= radii.min())
 
 
 def _fits_in_range_lists(points: list[list[float]], radii: list[float]) -> bool:
-    """:func:`_fits_in_range` on Python floats, for a few points: the same subtractions,
-    squares, sum and square root in the same order (numpy squares an array ``** 2`` as
-    ``x * x``), so the same answer to the bit, without numpy's cost per call."""
+    """:func:`_fits_in_range_arrays` on Python floats: the same subtractions, squares, sum
+    and square root in the same order (numpy squares an array ``** 2`` as ``x * x``)."""
     xs = [p[0] for p in points]
     ys = [p[1] for p in points]
     sx, sy = max(xs) - min(xs), max(ys) - min(ys)

@@ -20,7 +20,7 @@ import numpy as np
 from ..behaviours.protocol import Delivery
 from ..sim.world import World
 from .dcm import dcm
-from .graph import _FEW_POINTS, _fits_in_range, _fits_in_range_lists, components, unit_disk_graph
+from .graph import _fits_in_range, components, unit_disk_graph
 
 _SMALL_GROUP = 48
 """Up to this many participants a loss-free exchange is settled on Python lists."""
@@ -137,15 +137,9 @@ class Medium:
         if n > 1 and (self.settings.loss > 0.0 or self.settings.max_rounds < 1):
             return False
         idx = np.array(keys, dtype=np.int64)
-        if n > _FEW_POINTS:
+        if n > 1:
             ranges = w.comm_range[idx] if reach is None else np.minimum(w.comm_range[idx], reach)
             if not _fits_in_range(w.position[idx], ranges):
-                return False
-        elif n > 1:
-            limits = w.comm_range[idx].tolist()
-            if reach is not None:
-                limits = [min(r, reach) for r in limits]
-            if not _fits_in_range_lists(w.position[idx].tolist(), limits):
                 return False
         active = 1 if n > 1 else 0
         self._account(topic, idx, np.full(n, active, dtype=np.int64), active, active * n * (n - 1))

@@ -535,25 +535,14 @@ class Simulation:
 
     def _notice_rejoins(self) -> None:
         """Partitions that meet again reconcile: a merge of communication components."""
-        from ..comm.graph import (
-            _FEW_POINTS,
-            _fits_in_range,
-            _fits_in_range_lists,
-            components,
-            unit_disk_graph,
-        )
+        from ..comm.graph import _fits_in_range, components, unit_disk_graph
 
         w = self.world
         alive = np.flatnonzero(w.alive)
         if len(alive) < 2:
             return
         pos, ranges = w.position[alive], w.comm_range[alive]
-        fits = (
-            _fits_in_range_lists(pos.tolist(), ranges.tolist())
-            if len(alive) <= _FEW_POINTS
-            else _fits_in_range(pos, ranges)
-        )
-        if fits:  # everyone hears everyone: one component, no graph
+        if _fits_in_range(pos, ranges):  # everyone hears everyone: one component, no graph
             labels = np.zeros(len(alive), dtype=np.int32)
             count = 1
         else:
