@@ -9,6 +9,7 @@ robots moving simultaneously over ``t ∈ [0, 1]``; a static robot has ``d = (0,
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -114,6 +115,9 @@ build and the sorts cost more than the pairs themselves)."""
 _BAND = 1e-10
 """Relative width of the band around a radius where :func:`_near_pairs` is not sure."""
 
+_FAR = (1.0 + 1e-12) ** 2
+"""A squared relative margin of 1e-12: what :func:`reach_pairs` keeps beyond a reach."""
+
 
 def _near_pairs(points: list[list[float]], radius: float) -> list[tuple[int, int]] | None:
     """:func:`_kd_pairs` on Python floats: a sweep along ``x``, then a sort.
@@ -170,7 +174,7 @@ def potential_conflicts(
     if len(pos) < 2:
         return _empty_pairs()
     if len(pos) <= _FEW_PAIRS:
-        pairs = _conflicts_few(pos.tolist(), stp.tolist(), rad.tolist(), margin)
+        pairs = few_potential_conflicts(pos.tolist(), stp.tolist(), rad.tolist(), margin)
         if pairs is not None:
             return np.array(pairs, dtype=np.intp).reshape(-1, 2)
     return _potential_conflicts(pos, stp, rad, margin)
@@ -203,19 +207,67 @@ def _candidate_floats(
     return _near_pairs(pos, reach * (1.0 + 1e-9) + 1e-9)
 
 
-def _conflicts_few(
-    pos: list[list[float]], stp: list[list[float]], rad: list[float], margin: float
+def few_potential_conflicts(
+    pos: Sequence[Sequence[float]],
+    step: Sequence[Sequence[float]],
+    rad: Sequence[float],
+    margin: float,
 ) -> list[tuple[int, int]] | None:
-    """:func:`_potential_conflicts` on Python floats, the same IEEE operations in the same
-    order pair by pair (``_swept_gap``); ``None`` when not sure (see :func:`_near_pairs`)."""
-    near = _candidate_floats(pos, stp, rad, margin)
-    if near is None:
-        return None
-    return [
-        (i, j)
-        for i, j in near
-        if _swept_gap(*pos[i], *stp[i], *pos[j], *stp[j]) < rad[i] + rad[j] + margin
+    """``potential_conflicts`` of a few discs on Python floats: the same pairs, in the same
+    order.
+
+    A sweep keeps every pair that starts within ``r_i + r_j + margin`` plus both step
+    lengths (the most two straight steps can close) plus a slack of 1e-9 of the
+    coordinates' size, which no rounding can close; each is decided as the array path
+    decides it (:func:`_swept_gap`: its operations in its order). ``None``: data the
+    sweep cannot vouch for (coordinates beyond 1e6, reaches out of range, not a number).
+    """
+    if len(pos) < 2:
+        return []
+    xs = [p[0] for p in pos]
+    ys = [p[1] for p in pos]
+    size = max(max(xs), -min(xs), max(ys), -min(ys))
+    slack = margin + 1e-9 * (1.0 + size)
+    reach = [
+        r + math.sqrt(sx * sx + sy * sy) + slack for (sx, sy), r in zip(step, rad, strict=True)
     ]
+    finite = math.isfinite(sum(xs) + sum(ys) + size + sum(reach))
+    if not (finite and size < 1e6 and min(reach) > 1e-100 and max(reach) < 1e100):
+        return None
+    pairs = []
+    for a, b in reach_pairs(xs, ys, reach):
+        (sax, say), (sbx, sby) = step[a], step[b]
+        gap = _swept_gap(xs[a], ys[a], sax, say, xs[b], ys[b], sbx, sby)
+        if gap < rad[a] + rad[b] + margin:
+            pairs.append((a, b))
+    return pairs
+
+
+def reach_pairs(xs: list[float], ys: list[float], reach: list[float]) -> list[tuple[int, int]]:
+    """Pairs ``i < j``, sorted, whose points ``(xs, ys)`` are not farther apart than
+    ``reach[i] + reach[j]`` by a relative margin of 1e-12: every pair within that sum is
+    among them (``reach`` may be a few ulps off, positive and finite, points finite).
+
+    A sweep along the wider axis: most pairs of a fleet are never looked at.
+    """
+    if max(xs) - min(xs) < max(ys) - min(ys):
+        xs, ys = ys, xs
+    widest = max(reach) * _FAR
+    order = sorted(range(len(xs)), key=xs.__getitem__)
+    near: list[tuple[int, int]] = []
+    for k, i in enumerate(order):
+        xi, yi, ri = xs[i], ys[i], reach[i]
+        wide = ri * _FAR + widest  # no pair farther apart on the axis is within reach
+        for j in order[k + 1 :]:
+            dx = xs[j] - xi
+            if dx > wide:
+                break
+            dy = ys[j] - yi
+            s = ri + reach[j]
+            if not dx * dx + dy * dy > s * s * _FAR:
+                near.append((i, j) if i < j else (j, i))
+    near.sort()
+    return near
 
 
 def _potential_conflicts(

@@ -487,7 +487,6 @@ _FEW_RECTANGLES = 40
 """Up to this many rectangles their pairs are found on Python floats: numpy's cost per call,
 not the arithmetic, is most of the array path's time at this size."""
 
-_FAR = (1.0 + 1e-12) ** 2
 _NEAR = (1.0 - 1e-12) ** 2
 
 
@@ -520,7 +519,7 @@ def _few_rectangle_pairs(
         xs.append(x)
         ys.append(y)
         reach.append(rr)
-    near = reach_pairs(xs, ys, reach)
+    near = geometry.reach_pairs(xs, ys, reach)
     if not near:
         return []
     rects = {k: _exact_rectangle(pos[k], step[k], rad[k]) for k in {k for ab in near for k in ab}}
@@ -541,33 +540,6 @@ def _few_rectangle_pairs(
         else:
             pairs.append((a, b))
     return pairs
-
-
-def reach_pairs(xs: list[float], ys: list[float], reach: list[float]) -> list[tuple[int, int]]:
-    """Pairs ``i < j``, sorted, whose points ``(xs, ys)`` are not farther apart than
-    ``reach[i] + reach[j]`` by a relative margin of 1e-12: every pair within that sum is
-    among them (``reach`` may be a few ulps off, positive and finite, points finite).
-
-    A sweep along the wider axis: most pairs of a fleet are never looked at.
-    """
-    if max(xs) - min(xs) < max(ys) - min(ys):
-        xs, ys = ys, xs
-    widest = max(reach) * _FAR
-    order = sorted(range(len(xs)), key=xs.__getitem__)
-    near: list[tuple[int, int]] = []
-    for k, i in enumerate(order):
-        xi, yi, ri = xs[i], ys[i], reach[i]
-        wide = ri * _FAR + widest  # no pair farther apart on the axis is within reach
-        for j in order[k + 1 :]:
-            dx = xs[j] - xi
-            if dx > wide:
-                break
-            dy = ys[j] - yi
-            s = ri + reach[j]
-            if not dx * dx + dy * dy > s * s * _FAR:
-                near.append((i, j) if i < j else (j, i))
-    near.sort()
-    return near
 
 
 def _within_reach(dx: float, dy: float, half_a: Sequence[float], half_b: Sequence[float]) -> bool:
@@ -708,42 +680,6 @@ _FEW_PROPOSALS = 64
 """Up to this many proposals their routing conflict sets are found on Python floats."""
 
 
-def few_potential_conflicts(
-    pos: Sequence[Sequence[float]],
-    step: Sequence[Sequence[float]],
-    rad: Sequence[float],
-    margin: float,
-) -> list[tuple[int, int]] | None:
-    """``geometry.potential_conflicts`` of a few robots on Python floats: the same pairs,
-    in the same order.
-
-    A sweep keeps every pair that starts within ``r_i + r_j + margin`` plus both step
-    lengths (the most two straight steps can close) plus a slack of 1e-9 of the
-    coordinates' size, which no rounding can close; each is decided as the array path
-    decides it (``geometry._swept_gap``: its operations in its order). ``None``: data the
-    sweep cannot vouch for (coordinates beyond 1e6, reaches out of range, not a number).
-    """
-    if len(pos) < 2:
-        return []
-    xs = [p[0] for p in pos]
-    ys = [p[1] for p in pos]
-    size = max(max(xs), -min(xs), max(ys), -min(ys))
-    slack = margin + 1e-9 * (1.0 + size)
-    reach = [
-        r + math.sqrt(sx * sx + sy * sy) + slack for (sx, sy), r in zip(step, rad, strict=True)
-    ]
-    finite = math.isfinite(sum(xs) + sum(ys) + size + sum(reach))
-    if not (finite and size < 1e6 and min(reach) > 1e-100 and max(reach) < 1e100):
-        return None
-    pairs = []
-    for a, b in reach_pairs(xs, ys, reach):
-        (sax, say), (sbx, sby) = step[a], step[b]
-        gap = geometry._swept_gap(xs[a], ys[a], sax, say, xs[b], ys[b], sbx, sby)
-        if gap < rad[a] + rad[b] + margin:
-            pairs.append((a, b))
-    return pairs
-
-
 def routing_conflict_lists(
     positions: Sequence[Sequence[float]],
     steps: Sequence[Sequence[float]],
@@ -783,7 +719,9 @@ def _few_routing_sets(
     """
     n = len(positions)
     flags = [bool(f) for f in deviating]
-    pairs = few_potential_conflicts(positions, steps, radii, ROUTE_MARGIN) if n >= 2 else []
+    pairs = (
+        geometry.few_potential_conflicts(positions, steps, radii, ROUTE_MARGIN) if n >= 2 else []
+    )
     if pairs is None:
         return None
     for a, b in pairs:
@@ -804,7 +742,7 @@ def _few_routing_sets(
     if not (math.isfinite(sum(xs) + sum(ys)) and 1e-100 < half < 1e100):
         return None
     edges = list(pairs)
-    for a, b in reach_pairs(xs, ys, [half] * n):
+    for a, b in geometry.reach_pairs(xs, ys, [half] * n):
         if flags[a] or flags[b]:
             dx, dy = xs[a] - xs[b], ys[a] - ys[b]
             if math.sqrt(dx * dx + dy * dy) < limit:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sass_bt import negotiation
+from sass_bt import geometry, negotiation
 
 Crowd = tuple[np.ndarray, np.ndarray, np.ndarray]
 
@@ -200,7 +200,6 @@ def _proposals(rng: np.random.Generator, n: int) -> tuple:
 
 @pytest.mark.parametrize("seed", range(3))
 def test_board_pairs_are_the_potential_conflicts_to_the_bit(seed: int) -> None:
-    from sass_bt import geometry
     from sass_bt.behaviours import operations
 
     rng = np.random.default_rng(200 + seed)
@@ -228,7 +227,7 @@ def test_reach_pairs_hold_every_pair_within_reach_in_order() -> None:
         inside = [
             (i, j) for i in range(n) for j in range(i + 1, n) if d[i, j] <= reach[i] + reach[j]
         ]
-        got = negotiation.reach_pairs(pts[:, 0].tolist(), pts[:, 1].tolist(), reach.tolist())
+        got = geometry.reach_pairs(pts[:, 0].tolist(), pts[:, 1].tolist(), reach.tolist())
         assert got == sorted(got) and len(set(got)) == len(got)
         assert set(inside) <= set(got)
         # Beyond the relative margin of 1e-12 no pair is kept.

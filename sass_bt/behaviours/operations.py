@@ -13,7 +13,6 @@ from scipy.spatial import cKDTree
 from .. import formation, geometry
 from ..negotiation import (
     ROUTE_MARGIN,
-    few_potential_conflicts,
     ranking_digest,
     rectangle_conflict_lists,
     routing_conflict_lists,
@@ -536,11 +535,11 @@ def _pairs(known: tuple) -> list[tuple[int, int]]:
 
 def _few_pairs(known: tuple) -> list[tuple[int, int]] | None:
     """``geometry.potential_conflicts`` of a few proposals on Python floats
-    (``negotiation.few_potential_conflicts``), as robot ids."""
+    (``geometry.few_potential_conflicts``), as robot ids."""
     pos = [p[1] for p in known]
     step = [p[2] for p in known]
     rad = [p[0].radius for p in known]
-    rows = few_potential_conflicts(pos, step, rad, ROUTE_MARGIN)
+    rows = geometry.few_potential_conflicts(pos, step, rad, ROUTE_MARGIN)
     if rows is None:
         return None
     return [(known[a][0].id, known[b][0].id) for a, b in rows]
