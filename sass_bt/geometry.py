@@ -522,9 +522,7 @@ def waypoint_around_discs(
     free = _free_cells(xs, ys, c, r)
     if not free.flat[goal_node]:
         return None
-    cost, pred = dijkstra(
-        _grid_graph(free, h), directed=False, indices=goal_node, return_predecessors=True
-    )
+    cost, pred = _grid_dijkstra(free, h, goal_node)
     return _follow(a, g, c, r, xs, ys, h, cost, pred, goal_node, tol)
 
 
@@ -660,13 +658,11 @@ class CostField:
         nx, ny = self.nx, self.ny = len(self.xs), len(self.ys)
         free = _free_cells(self.xs, self.ys, c, r)
         self.reachable = bool(free.flat[self.goal_node])
-        self.cost = np.full(nx * ny, np.inf)
-        self.pred = np.full(nx * ny, -9999, dtype=np.int32)
         if self.reachable:
-            graph = _grid_graph(free, h)
-            self.cost, self.pred = dijkstra(
-                graph, directed=False, indices=self.goal_node, return_predecessors=True
-            )
+            self.cost, self.pred = _grid_dijkstra(free, h, self.goal_node)
+        else:
+            self.cost = np.full(nx * ny, np.inf)
+            self.pred = np.full(nx * ny, -9999, dtype=np.int32)
 
     def covers(self, start: ArrayLike) -> bool:
         """Whether ``start`` lies inside the grid, two cells from its edge."""
@@ -746,30 +742,66 @@ def _free_cells(xs: FloatArray, ys: FloatArray, c: FloatArray, r: FloatArray) ->
     return free
 
 
-def _grid_graph(free: NDArray[np.bool_], h: float) -> csr_matrix:
-    """The 8-connected graph of the free grid nodes, edges weighted by their length.
+_NEIGHBOURS = ((0, 1), (1, -1), (1, 0), (1, 1), (-1, -1), (-1, 0), (-1, 1), (0, -1))
+"""``(dy, dx)`` of a node's eight neighbours in the order its row of the grid graph lists
+them: right, down-left, down, down-right (ascending), then up-left, up, up-right, left
+(ascending), the order in which an undirected Dijkstra over the graph of each edge stored
+once at its lower node scans a node's row and then its row of the transpose."""
 
-    Each edge is stored once, at its lower node, as the CSR matrix that a COO matrix of the
-    same edges gives after ``tocsr()`` (indices sorted within each row): built directly,
-    because a node's forward neighbours (right, down-left, down, down-right) already come
-    in ascending index order, which spares the conversion and the sort of every field.
+_NO_LIMIT = float(np.finfo(float).max)
+"""The ``limit`` of the grid's Dijkstra: every finite path is within it, an infinite
+length is not, so an edge of infinite length is never followed, as if it were absent."""
+
+
+def _grid_graph(free: NDArray[np.bool_], h: float) -> csr_matrix:
+    """The 8-connected graph of the grid nodes as a directed graph, edges weighted by their
+    length and infinite where the neighbour is blocked or off the grid.
+
+    Every row has the same eight entries in the same order (:data:`_NEIGHBOURS`), so the
+    structure is two whole-array steps and the blocked cells only mark their few incoming
+    entries: much cheaper than picking out the edges between free nodes, and it spares the
+    transpose that an undirected search builds. A Dijkstra from a free node with
+    ``limit=_NO_LIMIT`` (see :func:`_grid_dijkstra`) then relaxes exactly the edges between
+    free nodes in exactly the order the undirected search did, so its costs and
+    predecessors are the same to the bit.
     """
     ny, nx = free.shape
     n = nx * ny
-    edge = np.zeros((ny, nx, 4), dtype=bool)
-    edge[:, :-1, 0] = free[:, :-1] & free[:, 1:]
-    edge[:-1, 1:, 1] = free[:-1, 1:] & free[1:, :-1]
-    edge[:-1, :, 2] = free[:-1, :] & free[1:, :]
-    edge[:-1, :-1, 3] = free[:-1, :-1] & free[1:, 1:]
-    # Whole-array steps only: a node's edge count is the popcount of its four flags read as
-    # one 32-bit word, and its edges, in row-major order, are the set flags.
-    indptr = np.zeros(n + 1, dtype=np.int32)
-    np.cumsum(np.bitwise_count(edge.view(np.uint32).reshape(n)), dtype=np.int32, out=indptr[1:])
-    at = np.flatnonzero(edge).astype(np.int32)
-    kinds = at & 3
-    step = np.array([1, nx - 1, nx, nx + 1], dtype=np.int32)
-    length = np.where(kinds & 1, h * np.sqrt(2), h)
-    return csr_matrix((length, (at >> 2) + np.take(step, kinds), indptr), shape=(n, n))
+    step = np.array([dy * nx + dx for dy, dx in _NEIGHBOURS], dtype=np.int32)
+    diagonal = h * np.sqrt(2)
+    weight = np.tile(np.array([h, diagonal, h, diagonal, diagonal, h, diagonal, h]), n)
+    lengths = weight.reshape(ny, nx, 8)
+    lengths[:, -1, [0, 3, 6]] = np.inf  # no neighbour to the right
+    lengths[:, 0, [1, 4, 7]] = np.inf  # nor to the left
+    lengths[-1, :, 1:4] = np.inf  # nor below
+    lengths[0, :, 4:7] = np.inf  # nor above
+    blocked = np.flatnonzero(~free)
+    if len(blocked):
+        # The nodes whose k-th neighbour is a blocked cell; where the step wraps a row, the
+        # k-th neighbour is off the grid and its entry infinite already.
+        source = blocked[:, None] - step
+        entry = source * 8 + np.arange(8)
+        weight[entry[(source >= 0) & (source < n)]] = np.inf
+    # Entries of infinite length only need an index inside the grid.
+    neighbour = np.repeat(np.arange(n, dtype=np.int32), 8) + np.tile(step, n)
+    np.clip(neighbour, 0, n - 1, out=neighbour)
+    indptr = np.arange(0, 8 * n + 1, 8, dtype=np.int32)
+    return csr_matrix((weight, neighbour, indptr), shape=(n, n))
+
+
+def _grid_dijkstra(
+    free: NDArray[np.bool_], h: float, source: int
+) -> tuple[FloatArray, NDArray[np.int32]]:
+    """Cost to ``source`` (a free node) and predecessor of every grid node, through free
+    nodes only (``inf`` and ``-9999`` where unreachable)."""
+    cost, pred = dijkstra(
+        _grid_graph(free, h),
+        directed=True,
+        indices=source,
+        return_predecessors=True,
+        limit=_NO_LIMIT,
+    )
+    return cost, pred
 
 
 def _follow(

@@ -1,6 +1,7 @@
-"""A cost field's grid graph is built straight into CSR form: the very matrix (indices,
-pointers, weights) that the same edges give through a COO matrix and ``tocsr()``, so every
-Dijkstra over it, costs and predecessors, comes out the same."""
+"""A cost field's Dijkstra runs directed over a graph whose rows list all eight neighbours,
+with an infinite length where the neighbour is blocked or off the grid; its costs and
+predecessors are, to the bit, those of the undirected Dijkstra over the graph of the edges
+between free nodes, each stored once (the reference, built through COO here)."""
 
 from __future__ import annotations
 
@@ -9,11 +10,11 @@ import pytest
 from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from sass_bt.geometry import _grid_graph
+from sass_bt.geometry import _grid_dijkstra, _grid_graph
 
 
 def _through_coo(free: np.ndarray, h: float) -> csr_matrix:
-    """The graph as it was built before: each direction's edges, then COO to CSR."""
+    """The edges between free neighbours, each once at its lower node, COO to CSR."""
     ny, nx = free.shape
     index = np.arange(nx * ny).reshape(ny, nx)
     rows, cols, weights = [], [], []
@@ -37,30 +38,58 @@ def _through_coo(free: np.ndarray, h: float) -> csr_matrix:
     ).tocsr()
 
 
+def _same_search(free: np.ndarray, h: float, sources: list[int]) -> None:
+    reference = _through_coo(free, h)
+    for s in sources:
+        want_cost, want_pred = dijkstra(
+            reference, directed=False, indices=s, return_predecessors=True
+        )
+        cost, pred = _grid_dijkstra(free, h, s)
+        assert cost.tobytes() == want_cost.tobytes()
+        assert pred.tobytes() == want_pred.tobytes()
+        assert pred.dtype == want_pred.dtype
+
+
 @pytest.mark.parametrize("seed", range(40))
-def test_the_graph_is_the_coo_built_one(seed: int) -> None:
+def test_random_masks_search_as_the_undirected_graph_does(seed: int) -> None:
     rng = np.random.default_rng(seed)
     ny, nx = (int(v) for v in rng.integers(1, 30, 2))
     free = rng.random((ny, nx)) < rng.uniform(0.3, 1.0)
     h = float(rng.uniform(0.5, 12.0))
-    want, got = _through_coo(free, h), _grid_graph(free, h)
-    assert got.shape == want.shape
-    for field in ("indptr", "indices", "data"):
-        assert np.array_equal(getattr(got, field), getattr(want, field)), field
-        assert getattr(got, field).dtype == getattr(want, field).dtype, field
-    sources = np.flatnonzero(free.ravel())[:3]
-    for s in sources.tolist():
-        c1, p1 = dijkstra(want, directed=False, indices=s, return_predecessors=True)
-        c2, p2 = dijkstra(got, directed=False, indices=s, return_predecessors=True)
-        assert np.array_equal(c1, c2)
-        assert np.array_equal(p1, p2)
+    _same_search(free, h, np.flatnonzero(free.ravel())[:3].tolist())
 
 
-def test_edges_join_free_neighbours_only() -> None:
+@pytest.mark.parametrize("seed", range(12))
+def test_grids_around_discs_search_as_the_undirected_graph_does(seed: int) -> None:
+    # Mostly free grids with a few round holes, as the fields have: ties everywhere.
+    rng = np.random.default_rng(100 + seed)
+    ny, nx = (int(v) for v in rng.integers(20, 90, 2))
+    yy, xx = np.mgrid[0:ny, 0:nx]
+    free = np.ones((ny, nx), dtype=bool)
+    for _ in range(int(rng.integers(1, 5))):
+        cy, cx, r = rng.uniform(0, ny), rng.uniform(0, nx), rng.uniform(2, 12)
+        free &= (yy - cy) ** 2 + (xx - cx) ** 2 >= r * r
+    h = float(rng.choice([1.0, 2.5, 5.0, rng.uniform(0.5, 12.0)]))
+    free_nodes = np.flatnonzero(free.ravel())
+    _same_search(free, h, rng.choice(free_nodes, 3, replace=False).tolist())
+
+
+def test_finite_entries_join_free_neighbours_only() -> None:
     free = np.array([[True, True, False], [True, False, True]])
     graph = _grid_graph(free, 2.0).tocoo()
+    finite = np.isfinite(graph.data)
     edges = {
-        (int(a), int(b)): float(w) for a, b, w in zip(graph.row, graph.col, graph.data, strict=True)
+        (int(a), int(b)): float(w)
+        for a, b, w in zip(graph.row[finite], graph.col[finite], graph.data[finite], strict=True)
     }
-    # 0-1 right, 0-3 down, 1-5 down-right; 1-3 down-left; nothing touches the blocked 2 and 4
-    assert edges == {(0, 1): 2.0, (0, 3): 2.0, (1, 3): 2.0 * np.sqrt(2), (1, 5): 2.0 * np.sqrt(2)}
+    # Row by row, right, down-left, down, down-right, up-left, up, up-right, left: 0-1, 0-3,
+    # 1-3, 1-5 both ways (the blocked 2 and 4 are only left by edges nothing reaches: 2-1,
+    # 2-5, 4-0, 4-1, 4-3, 4-5, which a search from a free node never scans).
+    free_edges = {e: w for e, w in edges.items() if e[0] not in (2, 4)}
+    d = 2.0 * np.sqrt(2)
+    assert free_edges == {
+        (0, 1): 2.0, (0, 3): 2.0, (1, 3): d, (1, 5): d,
+        (1, 0): 2.0, (3, 0): 2.0, (3, 1): d, (5, 1): d,
+    }  # fmt: skip
+    assert all(b not in (2, 4) for a, b in edges)
+    assert graph.shape == (6, 6) and len(graph.data) == 8 * 6
