@@ -769,7 +769,7 @@ def _grid_graph(free: NDArray[np.bool_], h: float) -> csr_matrix:
     n = nx * ny
     step = np.array([dy * nx + dx for dy, dx in _NEIGHBOURS], dtype=np.int32)
     diagonal = h * np.sqrt(2)
-    weight = np.tile(np.array([h, diagonal, h, diagonal, diagonal, h, diagonal, h]), n)
+    weight = _rows(np.array([h, diagonal, h, diagonal, diagonal, h, diagonal, h]), n, 0)
     lengths = weight.reshape(ny, nx, 8)
     lengths[:, -1, [0, 3, 6]] = np.inf  # no neighbour to the right
     lengths[:, 0, [1, 4, 7]] = np.inf  # nor to the left
@@ -782,11 +782,30 @@ def _grid_graph(free: NDArray[np.bool_], h: float) -> csr_matrix:
         source = blocked[:, None] - step
         entry = source * 8 + np.arange(8)
         weight[entry[(source >= 0) & (source < n)]] = np.inf
-    # Entries of infinite length only need an index inside the grid.
-    neighbour = np.repeat(np.arange(n, dtype=np.int32), 8) + np.tile(step, n)
-    np.clip(neighbour, 0, n - 1, out=neighbour)
+    neighbour = _rows(step, n, 1)
+    # Entries of infinite length only need an index inside the grid; a step (at most a row
+    # and a node) leaves it only from the first two rows or the last two.
+    rows = neighbour.reshape(ny, nx * 8)
+    for end in (rows[:2], rows[-2:]):
+        np.clip(end, 0, n - 1, out=end)
     indptr = np.arange(0, 8 * n + 1, 8, dtype=np.int32)
     return csr_matrix((weight, neighbour, indptr), shape=(n, n))
+
+
+def _rows(first: NDArray[Any], count: int, shift: int) -> NDArray[Any]:
+    """``count`` rows laid end to end, row ``v`` being ``first + v * shift``: built by
+    doubling, a few whole-block copies instead of a loop over short rows."""
+    out = np.empty((count, len(first)), dtype=first.dtype)
+    out[0] = first
+    filled = 1
+    while filled < count:
+        m = min(filled, count - filled)
+        if shift:
+            np.add(out[:m], filled * shift, out=out[filled : filled + m])
+        else:
+            out[filled : filled + m] = out[:m]
+        filled += m
+    return out.reshape(-1)
 
 
 def _grid_dijkstra(

@@ -93,3 +93,21 @@ def test_finite_entries_join_free_neighbours_only() -> None:
     }  # fmt: skip
     assert all(b not in (2, 4) for a, b in edges)
     assert graph.shape == (6, 6) and len(graph.data) == 8 * 6
+
+
+@pytest.mark.parametrize("shape", [(1, 1), (1, 5), (5, 1), (2, 2), (2, 7), (3, 3), (9, 4)])
+def test_every_index_lies_in_the_grid_and_finite_ones_are_neighbours(shape: tuple) -> None:
+    ny, nx = shape
+    free = np.random.default_rng(ny * 31 + nx).random(shape) < 0.8
+    graph = _grid_graph(free, 1.5)
+    n = nx * ny
+    assert np.array_equal(graph.indptr, np.arange(0, 8 * n + 1, 8))
+    assert graph.indices.min() >= 0 and graph.indices.max() < n
+    node = np.repeat(np.arange(n), 8)
+    finite = np.isfinite(graph.data)
+    dy = graph.indices[finite] // nx - node[finite] // nx
+    dx = graph.indices[finite] % nx - node[finite] % nx
+    assert set(zip(dy.tolist(), dx.tolist(), strict=True)) <= {
+        (a, b) for a in (-1, 0, 1) for b in (-1, 0, 1) if (a, b) != (0, 0)
+    }
+    assert np.all(free.ravel()[graph.indices[finite]])
