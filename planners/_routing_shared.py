@@ -173,7 +173,8 @@ def field_target(
             kept -= dropped.nx * dropped.ny
     else:
         fields.move_to_end(key)
-    waypoint = field.waypoint(here)
+    # The straight segment was found blocked above, by the very test the field would make.
+    waypoint = field.waypoint(here, sees_goal=False)
     return goal if waypoint is None else waypoint
 
 

@@ -673,11 +673,18 @@ class CostField:
             and self.ys[0] + margin <= a[1] <= self.ys[-1] - margin
         )
 
-    def waypoint(self, start: ArrayLike) -> FloatArray | None:
-        """The farthest point of the field's shortest path from ``start`` that it sees."""
+    def waypoint(self, start: ArrayLike, *, sees_goal: bool | None = None) -> FloatArray | None:
+        """The farthest point of the field's shortest path from ``start`` that it sees.
+
+        ``sees_goal=False`` says the caller has found the straight segment to the goal
+        blocked already, by the same test (``segment_distances`` against ``radii - tol``),
+        which is then not made again.
+        """
         a = np.asarray(start, dtype=float).reshape(2)
         g, c, r = self.goal, self.centers, self.radii
-        if len(c) == 0 or np.all(segment_distances(a, g, c)[0] >= r - self.tol):
+        if sees_goal is None:
+            sees_goal = len(c) == 0 or bool(np.all(segment_distances(a, g, c)[0] >= r - self.tol))
+        if sees_goal:
             return g
         if not self.reachable:
             return None
@@ -836,7 +843,120 @@ def _follow(
     goal_node: int,
     tol: float,
 ) -> FloatArray | None:
-    """Enter the grid near ``a`` where it sees a node, follow the path, pull the string."""
+    """Enter the grid near ``a`` where it sees a node, follow the path, pull the string.
+
+    The sight lines are tested on Python floats with a margin that no rounding of
+    :func:`segment_distances` can cross (as :func:`clearly_off_segment` does), and the path
+    is walked only up to its first vertex out of sight; a line too close to call leaves the
+    whole answer to :func:`_follow_arrays`, so it is always the same as its.
+    """
+    nx, ny = len(xs), len(ys)
+    ax, ay = float(a[0]), float(a[1])
+    x_grid, y_grid = xs.tolist(), ys.tolist()
+    discs = [
+        (cx, cy, limit) for (cx, cy), limit in zip(c.tolist(), (r - tol).tolist(), strict=True)
+    ]
+    size = max(abs(ax), abs(ay), abs(x_grid[0]), abs(x_grid[-1]), abs(y_grid[0]), abs(y_grid[-1]))
+    size = max(size, abs(float(g[0])), abs(float(g[1])), *(abs(v) for d in discs for v in d[:2]))
+    margin = 1e-9 * (1.0 + size)
+    # The nodes of the 5 x 5 block around ``a`` (clipped to the grid), ascending, reachable.
+    i = int(np.round((a[0] - xs[0]) / h))
+    j = int(np.round((a[1] - ys[0]) / h))
+    cols = [min(max(i + k, 0), nx - 1) for k in range(-2, 3)]
+    rows = [min(max(j + k, 0), ny - 1) for k in range(-2, 3)]
+    near = [v for v in sorted({y * nx + x for y in rows for x in cols}) if cost[v] < np.inf]
+    if not near:
+        return None
+    seen = []
+    for v in near:
+        sight = _sight(ax, ay, x_grid[v % nx], y_grid[v // nx], discs, margin)
+        if sight is None:
+            return _follow_arrays(a, g, c, r, xs, ys, h, cost, pred, goal_node, tol)
+        if sight:
+            seen.append(v)
+    if not seen:
+        return None
+    index = np.array(seen)
+    dx = np.array([x_grid[v % nx] for v in seen]) - a[0]
+    dy = np.array([y_grid[v // nx] for v in seen]) - a[1]
+    node = seen[int(np.argmin(np.hypot(dx, dy) + cost[index]))]
+    # Walk the path to the first vertex ``a`` does not see (the goal's vertex is the goal).
+    gx, gy = float(g[0]), float(g[1])
+    vertices: list[tuple[float, float]] = []
+    blocked = -1
+    while True:
+        at_goal = node == goal_node
+        vertex = (gx, gy) if at_goal else (x_grid[node % nx], y_grid[node // nx])
+        vertices.append(vertex)
+        sight = _sight(ax, ay, vertex[0], vertex[1], discs, margin)
+        if sight is None:
+            return _follow_arrays(a, g, c, r, xs, ys, h, cost, pred, goal_node, tol)
+        if not sight:
+            blocked = len(vertices) - 1
+            break
+        if at_goal:
+            break
+        node = int(pred[node])
+    last = len(vertices) - 1 if blocked < 0 else max(blocked - 1, 0)
+    more = blocked >= 0 and not at_goal  # vertices beyond the first out of sight
+    lx, ly = vertices[last]
+    if np.hypot(lx - ax, ly - ay) < 1e-9 and (last + 1 < len(vertices) or more):
+        if last + 1 == len(vertices):  # the next vertex, not walked to yet
+            node = int(pred[node])
+            vertices.append(
+                (gx, gy) if node == goal_node else (x_grid[node % nx], y_grid[node // nx])
+            )
+        last += 1
+    return np.array(vertices[last])
+
+
+def _sight(
+    ax: float,
+    ay: float,
+    bx: float,
+    by: float,
+    discs: list[tuple[float, float, float]],
+    margin: float,
+) -> bool | None:
+    """Whether the segment ``a → b`` keeps ``limit`` or more from every disc ``(x, y,
+    limit)`` as :func:`segment_distances` finds it, or ``None`` where a distance lies within
+    ``margin`` of its limit (too close to call on floats)."""
+    dx, dy = bx - ax, by - ay
+    length2 = dx * dx + dy * dy
+    unsure = False
+    for cx, cy, limit in discs:
+        if limit <= 0.0:
+            continue  # every distance is at least 0
+        wx, wy = cx - ax, cy - ay
+        t = (wx * dx + wy * dy) / length2 if length2 > 0.0 else 0.0
+        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        ex, ey = wx - t * dx, wy - t * dy
+        gap2 = ex * ex + ey * ey
+        reach = limit + margin
+        if gap2 > reach * reach:
+            continue
+        inner = limit - margin
+        if inner > 0.0 and gap2 < inner * inner:
+            return False
+        unsure = True
+    return None if unsure else True
+
+
+def _follow_arrays(
+    a: FloatArray,
+    g: FloatArray,
+    c: FloatArray,
+    r: FloatArray,
+    xs: FloatArray,
+    ys: FloatArray,
+    h: float,
+    cost: FloatArray,
+    pred: NDArray[np.integer],
+    goal_node: int,
+    tol: float,
+) -> FloatArray | None:
+    """:func:`_follow` on whole arrays: its reference, and its answer where the float test
+    of a sight line is too close to call."""
     nx, ny = len(xs), len(ys)
     index = np.arange(nx * ny).reshape(ny, nx)
     ix = np.clip(np.round((a[0] - xs[0]) / h).astype(int) + np.arange(-2, 3), 0, nx - 1)
