@@ -333,8 +333,11 @@ class PriorityRouting:
             (float(o[0]), float(o[1]), float(m[0]), float(m[1]), (cr + r) + self.clearance)
             for o, m, cr in claims
         ]
-        margin_now = _claim_margin(px, py, held) if held else math.inf
+        margin_now, near = _claims_near(px, py, held, float(step)) if held else (math.inf, [])
         blocking = margin_now < 0.0
+        # Outside every claim, an option only asks whether it enters one, and only the
+        # claims near enough can be entered; standing in one, the margins are compared.
+        tested = held if blocking else near
         sweep = discs.sweep(agent)
         claim: np.ndarray | None = None
         claimed = False
@@ -346,7 +349,7 @@ class PriorityRouting:
         for stage in range(2 if blocking else 1):
             options = candidates if stage == 0 else _escapes(position, target, step)
             for i, (ox, oy) in enumerate(options.tolist()):
-                margin = _claim_margin(px + ox, py + oy, held) if held else math.inf
+                margin = _claim_margin(px + ox, py + oy, tested) if tested else math.inf
                 if blocking:
                     seen.append((options, i, ox, oy, margin))
                 if margin < 0.0:
@@ -475,6 +478,23 @@ class _Sweep:
         if not shared.clear_of(self.ahead, dx, dy):
             return False, False
         return True, shared.clear_of(self.behind, dx, dy)
+
+
+def _claims_near(x: float, y: float, held: list[_Row], reach: float) -> tuple[float, list[_Row]]:
+    """:func:`_claim_margin` at ``(x, y)``, and the claims that a disc moving at most
+    ``reach`` from there could enter: a gap shrinks by no more than the distance moved, so
+    every other claim keeps a gap ≥ 0 (the slack, far above any rounding, makes sure)."""
+    margin = math.inf
+    near: list[_Row] = []
+    for row in held:
+        gap = _claim_margin(x, y, [row])
+        if gap < margin:
+            margin = gap
+        ox, oy, mx, my, _ = row
+        slack = 1e-6 * (1.0 + reach + abs(x) + abs(y) + abs(ox) + abs(oy) + abs(mx) + abs(my))
+        if gap <= reach + slack:
+            near.append(row)
+    return margin, near
 
 
 def _claim_margin(x: float, y: float, held: list[_Row]) -> float:
