@@ -186,27 +186,6 @@ def _radii(radii: ArrayLike, n: int) -> FloatArray:
     return rad if rad.shape == (n,) else np.broadcast_to(rad, (n,))
 
 
-def _reach(stp: list[list[float]], rad: list[float], margin: float) -> float | None:
-    """The pruning reach of :func:`_potential_conflicts` on Python floats (``None``: a step
-    or a radius is not finite, where numpy's ``max`` and Python's could differ). The root of
-    the largest square is the largest root: ``sqrt`` is correctly rounded and monotone."""
-    squares = [dx * dx + dy * dy for dx, dy in stp]
-    if not math.isfinite(sum(squares) + sum(rad)):
-        return None
-    return 2.0 * max(rad) + 2.0 * math.sqrt(max(squares)) + margin
-
-
-def _candidate_floats(
-    pos: list[list[float]], stp: list[list[float]], rad: list[float], margin: float
-) -> list[tuple[int, int]] | None:
-    """The pairs whose swept discs could come within ``margin`` this tick (the k-d tree's
-    candidates of :func:`_candidate_pairs`), on Python floats; ``None`` when not sure."""
-    reach = _reach(stp, rad, margin)
-    if reach is None:
-        return None
-    return _near_pairs(pos, reach * (1.0 + 1e-9) + 1e-9)
-
-
 def few_potential_conflicts(
     pos: Sequence[Sequence[float]],
     step: Sequence[Sequence[float]],
@@ -224,6 +203,28 @@ def few_potential_conflicts(
     """
     if len(pos) < 2:
         return []
+    near = _swept_candidates(pos, step, rad, margin)
+    if near is None:
+        return None
+    pairs = []
+    for a, b in near:
+        (ax, ay), (sax, say), (bx, by), (sbx, sby) = pos[a], step[a], pos[b], step[b]
+        if _swept_gap(ax, ay, sax, say, bx, by, sbx, sby) < rad[a] + rad[b] + margin:
+            pairs.append((a, b))
+    return pairs
+
+
+def _swept_candidates(
+    pos: Sequence[Sequence[float]],
+    step: Sequence[Sequence[float]],
+    rad: Sequence[float],
+    margin: float,
+) -> list[tuple[int, int]] | None:
+    """Every pair, sorted, whose discs could come within ``margin`` of each other while each
+    moves along any part of its step (a robot held still included): centres within both
+    radii, both step lengths, ``margin`` and a slack of 1e-9 of the coordinates' size that
+    no rounding can close. ``None``: data the sweep cannot vouch for (see
+    :func:`few_potential_conflicts`)."""
     xs = [p[0] for p in pos]
     ys = [p[1] for p in pos]
     size = max(max(xs), -min(xs), max(ys), -min(ys))
@@ -234,13 +235,7 @@ def few_potential_conflicts(
     finite = math.isfinite(sum(xs) + sum(ys) + size + sum(reach))
     if not (finite and size < 1e6 and min(reach) > 1e-100 and max(reach) < 1e100):
         return None
-    pairs = []
-    for a, b in reach_pairs(xs, ys, reach):
-        (sax, say), (sbx, sby) = step[a], step[b]
-        gap = _swept_gap(xs[a], ys[a], sax, say, xs[b], ys[b], sbx, sby)
-        if gap < rad[a] + rad[b] + margin:
-            pairs.append((a, b))
-    return pairs
+    return reach_pairs(xs, ys, reach)
 
 
 def reach_pairs(xs: list[float], ys: list[float], reach: list[float]) -> list[tuple[int, int]]:
@@ -375,8 +370,10 @@ def _safety_holds(
     pos: list[list[float]], stp: list[list[float]], rad: list[float], margin: float
 ) -> list[int] | None:
     """The robots :func:`_resolve_safety` holds, sorted, on Python floats (the same IEEE
-    operations pair by pair); ``None`` when not sure (see :func:`_near_pairs`)."""
-    near = _candidate_floats(pos, stp, rad, margin)
+    operations pair by pair). Holding a robot only shortens its motion, so the pairs that
+    can conflict in any pass are among :func:`_swept_candidates` of the first; ``None``:
+    data the sweep cannot vouch for."""
+    near = _swept_candidates(pos, stp, rad, margin)
     if near is None:
         return None
     limits = [rad[i] + rad[j] + margin for i, j in near]
